@@ -1,0 +1,23 @@
+# The two commands of README.md. Both set up first (tools/setup.sh is
+# idempotent: a second run only checks stamps).
+SHELL := /bin/bash
+SCENARIO ?= altitude_attitude
+ARGS ?=
+PYTEST_ARGS ?=
+
+.PHONY: setup demo test bench clean
+
+setup:
+	@bash tools/setup.sh
+
+demo: setup
+	@source tools/env.sh && python scripts/run_scenario.py $(SCENARIO) $(ARGS)
+
+test: setup
+	@source tools/env.sh && python -m pytest $(PYTEST_ARGS)
+
+bench: setup
+	@source tools/env.sh && for b in scripts/bench_*.py; do python $$b || exit 1; done
+
+clean:
+	rm -rf build install log .pytest_cache

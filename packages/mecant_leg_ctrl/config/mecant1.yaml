@@ -1,0 +1,91 @@
+# MECANT I — the one source of truth for the machine's parameters.
+# Loaded as ROS 2 parameters by every node (`--ros-args --params-file`, or
+# parameter_overrides in-process) and by `mecant_leg_ctrl.params.load()` for
+# tests and scripts. Ranges and descriptions: mecant_leg_ctrl/params.py.
+# Sources: thesis section / table / figure, or "est." with the reasoning.
+/**:
+  ros__parameters:
+    machine:
+      mass: 1223.0                 # [kg] 12 kN weight in List 1 / Fig. 21-29 (1.2: "slightly above 1000 kg")
+      gravity: 9.81                # [m/s^2]
+      inertia: [255.0, 824.0, 1028.0]   # [kg m^2] Ixx Iyy Izz. est.: box 2.8 x 1.5 x 0.5 m of the body mass; off-diagonal ~0 (Eq. 7)
+      cg_offset: [0.0, 0.0, 0.0]   # [m] p_cg in the body frame (Eq. 14). est.: symmetric machine
+      belly_altitude: 0.40         # [m] body origin above the floor when lying on it (6.2)
+      nominal_altitude: 0.61       # [m] middle of the CWV, List 1 (z = -0.61)
+      # Hip (leg frame origin) of legs 1..6 in the body frame, x y z per leg [m].
+      # Leg frames are translated body frames (4.3: "translation and renaming").
+      # est.: hips over the List 1 foot x positions, 0.45 m off the centre line.
+      hip_positions: [0.715, 0.45, 0.0,   0.715, -0.45, 0.0,
+                      0.0,   0.45, 0.0,   0.0,   -0.45, 0.0,
+                     -0.715, 0.45, 0.0,  -0.715, -0.45, 0.0]
+      # Nominal foot positions = middle of the CWV (List 1), body frame [m].
+      nominal_feet: [0.715, 1.2115, -0.61,   0.715, -1.2115, -0.61,
+                     0.0,   1.2115, -0.61,   0.0,   -1.2115, -0.61,
+                    -0.715, 1.2115, -0.61,  -0.715, -1.2115, -0.61]
+    leg:
+      k_r: 5.0                     # [-] horizontal magnification (1.2.1, App. A)
+      k_v: -4.0                    # [-] vertical magnification, negative: ankle goes down as piston goes up (App. A)
+      r0: 0.0                      # [m] App. A: MECANT I's ankle reaches the Z axis
+      h0: -0.25                    # [m] p_z at s_v = 0. est.: foot 0.25 m below the hip fully raised
+      s_r_range: [0.02, 0.30]      # [m] radial piston stroke. est.: foot 0.1 .. 1.5 m from the hip axis
+      s_v_range: [0.0, 0.25]       # [m] vertical piston stroke. est.: foot 0.25 .. 1.25 m below the hip
+      alpha_half_range: 0.7        # [rad] rotation either side of the leg's outward direction. est.
+      end_of_stroke_margin: 0.02   # [m] "end of stroke near" when a piston is this close to a stop
+      foot_radius: 0.10            # [m] spherical "shoe" (1.2.1). est.
+      mass: 60.0                   # [kg] moving leg mass. est.: small against the body (4.1.1)
+    hydraulics:
+      supply_pressure: 26.5e+6      # [Pa] external supply 265 bar (1.2)
+      # Effective areas; a-chamber pushes +s. Table 1 at 260 bar: Hor+ 16 000 N,
+      # Hor- 10 800 N, Ver+ 22 800 N (carrying = rod side, 1.2.1), Rot 421 N m.
+      area_a: [6.154e-4, 8.769e-4]     # [m^2] horizontal, vertical (= F/260 bar)
+      area_b: [4.154e-4, 1.315e-3]     # [m^2] horizontal (Hor-); vertical piston side, est. rod ratio 1.5
+      rot_displacement: 1.619e-5   # [m^3/rad] 421 N m / 260 bar, symmetric motor (1.2.1)
+      bulk_modulus: 1.4e+9          # [Pa] mineral oil (Watton 1989)
+      hose_volume: 4.0e-4          # [m^3] per chamber, hose + pipe. est.: 3 m of 13 mm hose
+      hose_compliance: 2.0e-12     # [m^3/Pa] dV_hose of Eq. 65-68. est.: hoses dominate oil compressibility (5)
+      valve_gain: 2.75e-8          # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: 300 mm/s unloaded vertical piston at 5 V (5.3.5)
+      valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
+      valve_overlap_leak: 0.05     # [-] blocked-port pressure gain: port swings 0 -> supply within 3 % of span (Fig. 35)
+      leakage: 0.0                 # [m^3/s/Pa] c_v of Eq. 69; zero as in the thesis's simulation (5.1.2)
+      vapour_pressure: -0.95e+5     # [Pa] gauge; cavitation floor (Fig. 42)
+      coulomb_friction: [200.0, 250.0, 8.0]   # [N, N, N m] ~250 N stiction (Fig. 44)
+      viscous_friction: [2000.0, 2000.0, 50.0] # [N/(m/s), N/(m/s), N m/(rad/s)] Fig. 40-42 simulation (5.1.2)
+      stiction_velocity: 0.002     # [m/s] below this the piston sticks
+      piston_mass: [15.0, 15.0, 2.0]  # [kg, kg, kg m^2] moving piston + linkage reduced to the piston. est.
+      leg_stiffness: [2.3e+6, 2.3e+6, 3.0e+4] # [N/m, N/m, N m/rad] k_leg of Fig. 38; Fig. 61: +2300 N -> ~10 mm piston travel (incl. pedestal)
+      pump_flow: 5.0e-4            # [m^3/s] 30 l/min. est.: body lift speed pump-limited (Figs. 9-10)
+      accumulator_volume: 4.0e-3   # [m^3] gas volume at supply pressure. est.
+      da_bits: 12                  # 12-bit DA converter, +-5 V: 2.44 mV steps (1.2.2)
+      voltage_limit: 5.0           # [V] (1.2.2)
+    leg_control:
+      servo_period: 0.04           # [s] 40 ms servo interval (1.2.2)
+      controller: "pi"             # pi | compliance | fuzzy | hybrid (5.3)
+      pi_p_gain: 2.0e-5            # [V/N] constant small P (5.3.2)
+      # I-gain table over |force reference| (Fig. 52, re-tuned on our model by scripts/tune_pi.py)
+      pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 23000.0]   # [N]
+      pi_table_gain: [3.0e-4, 2.5e-4, 1.8e-4, 1.4e-4, 1.0e-4, 0.8e-4]  # [V/(N s)]
+      pi_reschedule: 0.10          # re-schedule the I-gain when the reference changes by more than 10 % (5.3.2)
+      pi_integral_limit: 2.0       # [V] clamp of the integral term (5.3.2, Fig. 62-63)
+      friction_feedforward: true   # static + viscous friction feedforward (5.4)
+      ff_duration: 0.36            # [s] duration of the static compensation (5.4.1)
+      contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
+      position_gain: 20.0          # [V/m] position loop for swing / placement. est.
+    body_control:
+      period: 0.033                # [s] body force loop (4.4)
+      rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
+      stale_leg_timeout: 0.08      # [s] two servo intervals (issue 3 D)
+      accel_filter: 0.3            # [-] first-order exponential filter weight on new accelerations (Eq. 17)
+      k_fric: 500.0                # [N/(m/s)] general friction compensation (Eq. 21, 2.4: ~200 N at walking speed)
+      max_speed: [0.3, 0.2, 0.1]   # [m/s] joystick full scale vx, vy, vz
+      max_rate: [0.1, 0.1, 0.2]    # [rad/s] joystick full scale wx, wy, wz
+      utility_fc: 500.0            # [N] constant component F_c of the utility force (Eq. 9-11)
+      utility_fmax: 4000.0         # [N] F_pmax (Eq. 9-11)
+      utility_point: [1.3, 0.0, 0.0]  # [m] attachment point r_u of the utility force (Eq. 25)
+      utility_ramp: 0.2            # [s] dead-man release ramps the utility force to zero in this time
+      altitude_range: [0.40, 0.90] # [m] allowed altitude references
+    distribution:
+      method: "two_phase"          # pseudoinverse | two_phase | qp
+      plane: "force_normal"        # body | terrain | force_normal (4.3.1)
+      mu: 0.5                      # [-] friction coefficient of the QP friction pyramid. est.: forest soil
+      min_normal_force: 200.0      # [N] unilateral support minimum
+      stability_min_margin: 0.10   # [m] below this margin the gait should change the support set

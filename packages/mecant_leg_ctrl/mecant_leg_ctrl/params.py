@@ -1,0 +1,209 @@
+"""Machine parameters: the schema, the YAML loader and validation.
+
+The values live in ``config/mecant1.yaml`` (a ROS 2 parameters file); this
+module says what each one means, its type, its allowed range and whether it
+may change at run time. Nodes declare their parameters from :data:`SCHEMA`
+(see :mod:`mecant_leg_ctrl.ros_params`); tests and scripts call :func:`load`.
+No rclpy here.
+"""
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import yaml
+
+__all__ = ['Spec', 'SCHEMA', 'ParameterError', 'default_path', 'load', 'validate', 'flatten', 'check_value']
+
+
+class ParameterError(ValueError):
+    """A parameter file or value is wrong; the message names the key."""
+
+
+@dataclass(frozen=True)
+class Spec:
+    """What one parameter is: kind, range, length, description, mutability."""
+
+    kind: type                 # float, int, bool, str, or list (of float)
+    description: str
+    lo: float | None = None    # inclusive range for numbers (each element for lists)
+    hi: float | None = None
+    length: int | None = None  # fixed list length
+    choices: tuple[str, ...] = ()
+    read_only: bool = True
+
+
+def _f(desc, lo, hi, read_only=True):
+    return Spec(float, desc, lo, hi, read_only=read_only)
+
+
+def _l(desc, n, lo, hi, read_only=True):
+    return Spec(list, desc, lo, hi, length=n, read_only=read_only)
+
+
+SCHEMA: dict[str, Spec] = {
+    'machine.mass': _f('body mass M_v [kg] (List 1)', 100.0, 5000.0),
+    'machine.gravity': _f('gravitational acceleration [m/s^2]', 9.0, 10.0),
+    'machine.inertia': _l('principal inertia Ixx Iyy Izz [kg m^2] (Eq. 7, 20)', 3, 1.0, 1e5),
+    'machine.cg_offset': _l('centre of gravity in the body frame [m] (Eq. 14)', 3, -0.5, 0.5),
+    'machine.belly_altitude': _f('altitude of the body lying on the floor [m] (6.2)', 0.1, 1.0),
+    'machine.nominal_altitude': _f('nominal standing altitude [m] (List 1)', 0.2, 1.5),
+    'machine.hip_positions': _l('leg frame origins of legs 1..6 in the body frame, xyz each [m]', 18, -3.0, 3.0),
+    'machine.nominal_feet': _l('middle of the CWV of legs 1..6, body frame, xyz each [m] (List 1)', 18, -3.0, 3.0),
+    'leg.k_r': _f('horizontal magnification K_r [-] (App. A)', 1.0, 20.0),
+    'leg.k_v': _f('vertical magnification K_v [-], negative (App. A)', -20.0, -1.0),
+    'leg.r0': _f('radial offset R_0 [m] (App. A)', 0.0, 1.0),
+    'leg.h0': _f('vertical offset H_0 [m] (App. A)', -2.0, 0.5),
+    'leg.s_r_range': _l('radial piston stroke [m]', 2, 0.0, 1.0),
+    'leg.s_v_range': _l('vertical piston stroke [m]', 2, 0.0, 1.0),
+    'leg.alpha_half_range': _f('rotation either side of the outward direction [rad]', 0.05, 1.5),
+    'leg.end_of_stroke_margin': _f('distance to an end stop reported as near [m]', 0.0, 0.1),
+    'leg.foot_radius': _f('foot sphere radius [m]', 0.01, 0.5),
+    'leg.mass': _f('moving leg mass [kg]', 1.0, 500.0),
+    'hydraulics.supply_pressure': _f('supply pressure [Pa] (1.2)', 1e6, 4e7),
+    'hydraulics.area_a': _l('a-chamber areas, horizontal and vertical [m^2] (Table 1)', 2, 1e-5, 1e-2),
+    'hydraulics.area_b': _l('b-chamber areas, horizontal and vertical [m^2] (Table 1)', 2, 1e-5, 1e-2),
+    'hydraulics.rot_displacement': _f('rotary motor displacement [m^3/rad] (Table 1)', 1e-7, 1e-3),
+    'hydraulics.bulk_modulus': _f('oil bulk modulus B_oil [Pa] (Eq. 63)', 1e8, 3e9),
+    'hydraulics.hose_volume': _f('hose and pipe oil volume per chamber [m^3] (Eq. 65)', 1e-6, 1e-2),
+    'hydraulics.hose_compliance': _f('hose compliance dV_hose [m^3/Pa] (Eq. 65-68)', 0.0, 1e-9),
+    'hydraulics.valve_gain': _f('valve flow factor k_f [m^3/s/(V sqrt(Pa))] (Eq. 65-68)', 1e-10, 1e-5),
+    'hydraulics.valve_deadzone': _f('valve dead zone [V] (5.1.1)', 0.0, 0.5),
+    'hydraulics.valve_overlap_leak': _f('blocked-port pressure gain band, fraction of 5 V (Fig. 35)', 0.001, 0.5),
+    'hydraulics.leakage': _f('leakage coefficient c_v [m^3/s/Pa] (Eq. 69)', 0.0, 1e-9),
+    'hydraulics.vapour_pressure': _f('cavitation floor, gauge [Pa] (Fig. 42)', -1.01e5, 0.0),
+    'hydraulics.coulomb_friction': _l('Coulomb friction per actuator [N, N, N m] (Eq. 62, Fig. 44)', 3, 0.0, 1e4),
+    'hydraulics.viscous_friction': _l('viscous friction per actuator [N s/m, N s/m, N m s] (Eq. 62)', 3, 0.0, 1e6),
+    'hydraulics.stiction_velocity': _f('speed below which a piston sticks [m/s]', 1e-5, 0.1),
+    'hydraulics.piston_mass': _l('moving mass reduced to each piston [kg, kg, kg m^2]', 3, 0.01, 1e3),
+    'hydraulics.leg_stiffness': _l('leg compliance k_leg per actuator [N/m, N/m, N m/rad] (Fig. 38)', 3, 1e2, 1e9),
+    'hydraulics.pump_flow': _f('maximum pump flow [m^3/s] (Figs. 9-10)', 1e-5, 1e-2),
+    'hydraulics.accumulator_volume': _f('accumulator gas volume [m^3]', 1e-5, 0.1),
+    'hydraulics.da_bits': Spec(int, 'DA converter resolution [bits] (1.2.2)', 4, 24),
+    'hydraulics.voltage_limit': _f('valve voltage limit [V] (1.2.2)', 0.1, 10.0),
+    'leg_control.servo_period': _f('leg servo interval [s] (1.2.2)', 0.001, 0.2),
+    'leg_control.controller': Spec(str, 'force controller (5.3)', choices=('pi', 'compliance', 'fuzzy', 'hybrid'),
+                                   read_only=False),
+    'leg_control.pi_p_gain': _f('PI proportional gain [V/N] (5.3.2)', 0.0, 1e-2, read_only=False),
+    'leg_control.pi_table_force': _l('I-gain table: |force reference| breakpoints [N] (Fig. 52)', None, 0.0, 1e5),
+    'leg_control.pi_table_gain': _l('I-gain table: gains [V/(N s)] (Fig. 52)', None, 0.0, 1e-1),
+    'leg_control.pi_reschedule': _f('relative reference change that re-schedules the I-gain (5.3.2)', 0.0, 1.0),
+    'leg_control.pi_integral_limit': _f('clamp of the integral term [V] (5.3.2)', 0.0, 5.0),
+    'leg_control.friction_feedforward': Spec(bool, 'friction feedforward on (5.4)', read_only=False),
+    'leg_control.ff_duration': _f('duration of static friction compensation [s] (5.4.1)', 0.0, 2.0),
+    'leg_control.contact_force': _f('vertical actuator force meaning ground contact [N]', 0.0, 2e4),
+    'leg_control.position_gain': _f('position loop gain [V/m]', 0.0, 1e4),
+    'body_control.period': _f('body force loop interval [s] (4.4)', 0.005, 0.5),
+    'body_control.rule_period': _f('altitude/attitude rule interval [s] (4.1.3)', 0.01, 1.0),
+    'body_control.stale_leg_timeout': _f('age after which a leg state is stale [s]', 0.01, 1.0),
+    'body_control.accel_filter': _f('exponential filter weight of new accelerations (Eq. 17)', 0.0, 1.0),
+    'body_control.k_fric': _f('general friction compensation k_fric [N s/m] (Eq. 21)', 0.0, 1e5),
+    'body_control.max_speed': _l('joystick full-scale velocity vx vy vz [m/s]', 3, 0.0, 2.0),
+    'body_control.max_rate': _l('joystick full-scale rates wx wy wz [rad/s]', 3, 0.0, 2.0),
+    'body_control.utility_fc': _f('constant utility force component F_c [N] (Eq. 9-11)', 0.0, 2e4),
+    'body_control.utility_fmax': _f('maximum utility force F_pmax [N] (Eq. 9-11)', 0.0, 5e4),
+    'body_control.utility_point': _l('utility force attachment point r_u [m] (Eq. 25)', 3, -5.0, 5.0),
+    'body_control.utility_ramp': _f('ramp-down time of the utility force on dead-man release [s]', 0.0, 2.0),
+    'body_control.altitude_range': _l('allowed altitude references [m]', 2, 0.0, 2.0),
+    'distribution.method': Spec(str, 'leg force distribution (4.3)', choices=('pseudoinverse', 'two_phase', 'qp'),
+                                read_only=False),
+    'distribution.plane': Spec(str, 'two-phase optimisation plane (4.3.1)', choices=('body', 'terrain', 'force_normal'),
+                               read_only=False),
+    'distribution.mu': _f('friction coefficient of the friction pyramid [-]', 0.05, 2.0, read_only=False),
+    'distribution.min_normal_force': _f('minimum support force [N]', 0.0, 1e4, read_only=False),
+    'distribution.stability_min_margin': _f('stability margin below which the support set should change [m]',
+                                            0.0, 1.0),
+}
+
+
+def default_path() -> pathlib.Path:
+    """The parameter file: $MECANT_PARAMS, else the installed share, else the source tree."""
+    env = os.environ.get('MECANT_PARAMS')
+    if env:
+        return pathlib.Path(env)
+    here = pathlib.Path(__file__).resolve().parent.parent / 'config' / 'mecant1.yaml'
+    if here.exists():
+        return here
+    try:  # an installed (non-editable) package keeps it in share/
+        from ament_index_python.packages import get_package_share_directory
+        return pathlib.Path(get_package_share_directory('mecant_leg_ctrl')) / 'config' / 'mecant1.yaml'
+    except Exception:  # pragma: no cover - nothing else to try
+        return here
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
+    """Nested YAML mapping -> ROS 2 dotted parameter names."""
+    out: dict[str, Any] = {}
+    for key, value in tree.items():
+        name = f'{prefix}{key}'
+        if isinstance(value, Mapping):
+            out.update(flatten(value, name + '.'))
+        else:
+            out[name] = value
+    return out
+
+
+def check_value(name: str, spec: Spec, value: Any) -> Any:
+    if spec.kind is bool:
+        if not isinstance(value, bool):
+            raise ParameterError(f'{name}: expected true/false, got {value!r}')
+        return value
+    if spec.kind is str:
+        if not isinstance(value, str) or (spec.choices and value not in spec.choices):
+            raise ParameterError(f'{name}: {value!r} is not one of {", ".join(spec.choices)}')
+        return value
+    values = value if spec.kind is list else [value]
+    if spec.kind is list and not isinstance(value, list):
+        raise ParameterError(f'{name}: expected a list, got {value!r}')
+    if spec.length is not None and len(values) != spec.length:
+        raise ParameterError(f'{name}: expected {spec.length} values, got {len(values)}')
+    checked = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ParameterError(f'{name}: {v!r} is not a number')
+        if spec.kind is int and not isinstance(v, int):
+            raise ParameterError(f'{name}: {v!r} is not an integer')
+        if not math.isfinite(v):
+            raise ParameterError(f'{name}: {v!r} is not finite')
+        if (spec.lo is not None and v < spec.lo) or (spec.hi is not None and v > spec.hi):
+            raise ParameterError(f'{name}: {v!r} is outside [{spec.lo:g}, {spec.hi:g}]')
+        checked.append(int(v) if spec.kind is int else float(v))
+    return checked if spec.kind is list else checked[0]
+
+
+def validate(flat: Mapping[str, Any]) -> dict[str, Any]:
+    """Check every value against :data:`SCHEMA`; one clear error per bad key."""
+    unknown = sorted(set(flat) - set(SCHEMA))
+    if unknown:
+        raise ParameterError(f'{unknown[0]}: unknown parameter (typo?)')
+    missing = sorted(set(SCHEMA) - set(flat))
+    if missing:
+        raise ParameterError(f'{missing[0]}: missing from the parameter file')
+    out = {name: check_value(name, SCHEMA[name], flat[name]) for name in SCHEMA}
+    if len(out['leg_control.pi_table_force']) != len(out['leg_control.pi_table_gain']):
+        raise ParameterError('leg_control.pi_table_gain: must have as many entries as pi_table_force')
+    if any(b <= a for a, b in zip(out['leg_control.pi_table_force'], out['leg_control.pi_table_force'][1:])):
+        raise ParameterError('leg_control.pi_table_force: breakpoints must increase')
+    for key in ('leg.s_r_range', 'leg.s_v_range', 'body_control.altitude_range'):
+        if out[key][0] >= out[key][1]:
+            raise ParameterError(f'{key}: lower bound must be below the upper bound')
+    return out
+
+
+def load(path: str | os.PathLike | None = None, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Read a ROS 2 parameters file (``/**: ros__parameters:``) into a validated flat dict."""
+    path = pathlib.Path(path) if path else default_path()
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ParameterError(f'{path}: cannot read the parameter file: {exc}') from exc
+    try:
+        tree = next(iter(doc.values()))['ros__parameters']
+    except (AttributeError, StopIteration, KeyError, TypeError) as exc:
+        raise ParameterError(f'{path}: expected "/**: ros__parameters:" at the top') from exc
+    flat = flatten(tree)
+    flat.update(overrides or {})
+    return validate(flat)

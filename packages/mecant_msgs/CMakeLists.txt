@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.8)
+project(mecant_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/LegSensors.msg"
+  "msg/ValveCommand.msg"
+  "msg/LegCommand.msg"
+  "msg/LegState.msg"
+  "msg/ForceDistribution.msg"
+  "msg/BodyState.msg"
+  "srv/SetBodyMode.srv"
+  "srv/SetAltitude.srv"
+  "srv/SetDistributionMethod.srv"
+  "srv/ResetSim.srv"
+  "srv/SimEvent.srv"
+  DEPENDENCIES std_msgs geometry_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

@@ -1,0 +1,54 @@
+"""The machine parameter file: loads, and every bad value is refused by name."""
+import pathlib
+
+import pytest
+import yaml
+
+from mecant_leg_ctrl import params as P
+
+
+def test_default_file_loads_and_matches_schema():
+    values = P.load()
+    assert set(values) == set(P.SCHEMA)
+    assert values['machine.mass'] * values['machine.gravity'] == pytest.approx(12000, rel=0.01)
+    assert values['leg.k_v'] == -4.0 and values['leg.k_r'] == 5.0
+
+
+def _write(tmp_path, mutate):
+    doc = yaml.safe_load(P.default_path().read_text())
+    mutate(doc['/**']['ros__parameters'])
+    path = tmp_path / 'bad.yaml'
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+@pytest.mark.parametrize('section,key,value,match', [
+    ('machine', 'mass', -5.0, r'machine\.mass: -5\.0 is outside'),
+    ('machine', 'inertia', [1.0, 2.0], r'machine\.inertia: expected 3 values'),
+    ('hydraulics', 'supply_pressure', 'high', r'hydraulics\.supply_pressure: .* not a number'),
+    ('leg', 'k_v', 4.0, r'leg\.k_v: 4\.0 is outside'),
+    ('distribution', 'plane', 'sideways', r'distribution\.plane: .* is not one of'),
+    ('leg_control', 'friction_feedforward', 'yes', r'leg_control\.friction_feedforward: expected true/false'),
+    ('hydraulics', 'bulk_modulus', float('nan'), r'hydraulics\.bulk_modulus: .* not finite'),
+    ('leg', 's_v_range', [0.3, 0.1], r'leg\.s_v_range: lower bound'),
+])
+def test_bad_value_is_named(tmp_path, section, key, value, match):
+    def mutate(tree):
+        tree[section][key] = value
+    with pytest.raises(P.ParameterError, match=match):
+        P.load(_write(tmp_path, mutate))
+
+
+def test_unknown_and_missing_keys_are_named(tmp_path):
+    with pytest.raises(P.ParameterError, match=r'machine\.mas: unknown parameter'):
+        P.load(_write(tmp_path, lambda t: t['machine'].update(mas=1.0)))
+    with pytest.raises(P.ParameterError, match=r'leg\.k_r: missing'):
+        P.load(_write(tmp_path, lambda t: t['leg'].pop('k_r')))
+
+
+def test_unreadable_file(tmp_path):
+    with pytest.raises(P.ParameterError, match='cannot read'):
+        P.load(tmp_path / 'nope.yaml')
+    (tmp_path / 'flat.yaml').write_text('mass: 3\n')
+    with pytest.raises(P.ParameterError, match='ros__parameters'):
+        P.load(tmp_path / 'flat.yaml')
