@@ -83,6 +83,22 @@
       utility_point: [1.3, 0.0, 0.0]  # [m] attachment point r_u of the utility force (Eq. 25)
       utility_ramp: 0.2            # [s] dead-man release ramps the utility force to zero in this time
       altitude_range: [0.40, 0.90] # [m] allowed altitude references
+      # Rule-based altitude / attitude controllers (4.1.3): 14 parameters each,
+      # one set per number of supporting legs (6, 5, and 3-4).
+      # [dead_zone, accel_pos, accel_neg, high_extra, high_level, braking_distance,
+      #  brake_speed, brake_force, brake_steps, brake_steps_short, large_speed,
+      #  large_brake_gain, saturation_slope, oscillation_window]
+      # Altitude in m / N: Fig. 9-10 (+3000 N lift, 2850 N up with -4200 N brake);
+      # braking forces "much smaller than accelerating" in steady tuning (4.1.3). est.
+      rules_altitude_6: [0.015, 3000.0, 2000.0, 400.0, 0.75, 0.04, 0.02, 1500.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_5: [0.015, 3200.0, 2100.0, 400.0, 0.75, 0.04, 0.02, 1600.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_4: [0.015, 3500.0, 2300.0, 450.0, 0.75, 0.04, 0.02, 1800.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      # Attitude in rad / N m: dead zone 0.5 deg; Fig. 19 slope and limit. est.
+      rules_attitude_6: [0.0087, 4000.0, 4000.0, 0.0, 0.75, 0.015, 0.02, 1500.0, 3.0, 2.0, 0.15, 2.0, 150000.0, 3.0]
+      rules_attitude_5: [0.0087, 4200.0, 4200.0, 0.0, 0.75, 0.015, 0.02, 1600.0, 3.0, 2.0, 0.15, 2.0, 160000.0, 3.0]
+      rules_attitude_4: [0.0087, 4500.0, 4500.0, 0.0, 0.75, 0.015, 0.02, 1800.0, 3.0, 2.0, 0.15, 2.0, 170000.0, 3.0]
+      stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
+      stabilising_max: 1500.0      # [N] its cap
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp
       plane: "force_normal"        # body | terrain | force_normal (4.3.1)

@@ -1,0 +1,240 @@
+"""The body controller's cycle, without ROS (thesis Ch. 4, 6.1).
+
+:class:`BodyController` turns the leg states, the attitude and the operator's
+inputs into leg force references: wrench reference (``reference``), support
+set, distribution (``distribution``) and feasibility handling
+(``feasibility``). The node only translates messages; time is passed in.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mecant_leg_ctrl import kinematics as K
+
+from . import distribution as D
+from . import feasibility as FZ
+from . import reference as R
+from .errors import InfeasibleDistribution
+
+__all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS']
+
+MODES = ('stand', 'motion', 'utility', 'walk')
+METHODS = ('pseudoinverse', 'two_phase', 'qp')
+
+
+@dataclass
+class LegInput:
+    """What the body controller knows of one leg (from its LegState)."""
+
+    foot: np.ndarray            # body frame [m]
+    joints: np.ndarray          # s_r, s_v, alpha
+    stamp: float                # [s] sim time of the state
+    contact: bool = True
+    fault: int = 0
+
+
+@dataclass
+class Operator:
+    """Operator inputs already mapped from the joystick."""
+
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))   # [m/s] body frame
+    rate: np.ndarray = field(default_factory=lambda: np.zeros(3))       # [rad/s]
+    utility: tuple[float, float] = (0.0, 0.0)                          # u_x, u_y in [-1, 1]
+    deadman: bool = False
+
+
+@dataclass
+class BodyOutput:
+    forces: dict[int, np.ndarray]
+    wrench: np.ndarray
+    achieved: np.ndarray
+    feasibility: FZ.Feasibility
+    operator_scale: float
+    support: list[int]
+    altitude: float
+    roll: float
+    pitch: float
+    rule_state: tuple[int, int, int]
+    compute_time: float
+    held: bool = False                         # distribution failed: last safe forces held
+    messages: list[str] = field(default_factory=list)
+
+
+class BodyController:
+    """One body-controller cycle every ``body_control.period``; rules every ``rule_period``."""
+
+    def __init__(self, p: dict):
+        self.p = p
+        self.geo = K.LegGeometry.from_params(p)
+        self.mass, self.g = p['machine.mass'], p['machine.gravity']
+        self.hips = np.asarray(p['machine.hip_positions']).reshape(6, 3)
+        self.cg = np.asarray(p['machine.cg_offset'])
+        self.operator_ref = R.OperatorReference(self.mass, p['machine.inertia'], p['body_control.accel_filter'])
+        self.utility = R.UtilityForce(p['body_control.utility_fc'], p['body_control.utility_fmax'],
+                                      p['body_control.utility_point'], p['body_control.utility_ramp'])
+        self.mode = 'stand'
+        self.method = p['distribution.method']
+        self.plane = p['distribution.plane']
+        self.altitude_ref = p['machine.nominal_altitude']
+        self._qp = D.QPDistributor(mu=p['distribution.mu'], min_normal=p['distribution.min_normal_force'])
+        ps, ah, av = p['hydraulics.supply_pressure'], p['hydraulics.area_a'], p['hydraulics.area_b']
+        rot = p['hydraulics.rot_displacement'] * ps
+        self.actuator_limits = np.array([[-av[0] * ps, ah[0] * ps], [-av[1] * ps, ah[1] * ps], [-rot, rot]])
+        self._filters = [R.HybridMedianFilter(), R.HybridMedianFilter()]
+        self._rules: dict[int, list[R.RuleController]] = {}
+        self._n_rules = None
+        self._rule_out = np.zeros(3)
+        self._next_rule = None
+        self._last_alt = None
+        self._last_t = None
+        self._last_forces: dict[int, np.ndarray] = {}
+        self._velocity = np.zeros(3)
+        self._rate = np.zeros(3)
+
+    # --- configuration ------------------------------------------------------
+    def set_mode(self, mode: str) -> None:
+        if mode not in MODES:
+            raise ValueError(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
+        self.mode = mode
+
+    def set_method(self, method: str, plane: str | None = None) -> None:
+        if method not in METHODS:
+            raise ValueError(f'unknown distribution method {method!r}; expected one of {", ".join(METHODS)}')
+        if plane is not None and plane not in D.PLANES:
+            raise ValueError(f'unknown plane {plane!r}; expected one of {", ".join(D.PLANES)}')
+        self.method = method
+        self.plane = plane or self.plane
+
+    def set_altitude(self, altitude: float) -> None:
+        lo, hi = self.p['body_control.altitude_range']
+        if not np.isfinite(altitude) or not lo <= altitude <= hi:
+            raise ValueError(f'altitude reference {altitude} outside [{lo}, {hi}] m')
+        self.altitude_ref = float(altitude)
+
+    # --- pieces ------------------------------------------------------------------
+    def support_set(self, t: float, legs: dict[int, LegInput]) -> list[int]:
+        """Legs with a fresh state (<= two servo intervals old), no fault and ground contact."""
+        timeout = self.p['body_control.stale_leg_timeout']
+        return sorted(i for i, leg in legs.items()
+                      if t - leg.stamp <= timeout and leg.fault == 0 and leg.contact)
+
+    def _rule_set(self, n: int) -> list[R.RuleController]:
+        key = 6 if n >= 6 else 5 if n == 5 else 4
+        if key not in self._rules:
+            alt = R.RuleParams.from_list(self.p[f'body_control.rules_altitude_{key}'])
+            att = R.RuleParams.from_list(self.p[f'body_control.rules_attitude_{key}'])
+            self._rules[key] = [R.RuleController(alt, vertical=True), R.RuleController(att), R.RuleController(att)]
+        if self._n_rules != key and self._n_rules in self._rules:
+            for old, new in zip(self._rules[self._n_rules], self._rules[key]):
+                new.reset()
+        self._n_rules = key
+        return self._rules[key]
+
+    def altitude(self, feet: np.ndarray, roll: float, pitch: float) -> float:
+        """Height of the body origin over the supporting feet, in the path frame (4.1.3)."""
+        path = feet @ R.path_to_body(roll, pitch)      # body -> path: multiply by R^T on the left
+        return float(-path[:, 2].mean())
+
+    def _distribute(self, feet, wrench, joints):
+        if self.method == 'pseudoinverse':
+            return D.pseudoinverse(feet, wrench)
+        if self.method == 'two_phase':
+            return D.two_phase(feet, wrench, plane=self.plane)
+        jac = np.array([K.jacobian(j, self.geo) for j in joints])
+        lim = np.tile(self.actuator_limits, (len(feet), 1, 1))
+        return self._qp.solve(feet, wrench, jacobians=jac, actuator_limits=lim)
+
+    def _check(self, feet, forces, joints, cg_xy):
+        tau = np.array([K.actuator_forces(j, f, self.geo) for j, f in zip(joints, forces)])
+        return FZ.assess(feet, forces, mu=self.p['distribution.mu'],
+                         min_normal=self.p['distribution.min_normal_force'], cg_xy=cg_xy,
+                         min_margin=self.p['distribution.stability_min_margin'],
+                         actuator_forces=tau, actuator_limits=np.tile(self.actuator_limits, (len(feet), 1, 1)))
+
+    # --- the cycle -------------------------------------------------------------
+    def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
+        """One body-force cycle at time ``t`` [s]."""
+        t0 = time.perf_counter()
+        for name, v in (('roll', roll), ('pitch', pitch)):
+            if not np.isfinite(v) or abs(v) > 0.8:
+                raise ValueError(f'{name} {v} rad is not a plausible attitude')
+        gyro = np.asarray(gyro, float)
+        if gyro.shape != (3,) or not np.all(np.isfinite(gyro)):
+            raise ValueError('gyro rates must be three finite numbers')
+        dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
+        self._last_t = t
+        support = self.support_set(t, legs)
+        msgs: list[str] = []
+        f_roll, f_pitch = self._filters[0](roll), self._filters[1](pitch)
+        if len(support) < 3:
+            return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
+        feet = np.array([legs[i].foot for i in support])
+        joints = np.array([legs[i].joints for i in support])
+        alt = self.altitude(feet, roll, pitch)
+        rules = self._rule_set(len(support))
+        if self._next_rule is None or t >= self._next_rule - 1e-9:
+            rp = self.p['body_control.rule_period']
+            v_alt = 0.0 if self._last_alt is None else (alt - self._last_alt) / rp
+            self._last_alt = alt
+            self._rule_out = np.array([
+                rules[0].step(self.altitude_ref - alt, v_alt, alt),
+                rules[1].step(0.0 - f_roll, gyro[0], alt),
+                rules[2].step(0.0 - f_pitch, gyro[1], alt)])
+            self._next_rule = (t if self._next_rule is None else self._next_rule) + rp
+        # Deadman: released -> velocity references ramp to zero within 0.5 s.
+        ramp = dt / 0.5
+        want_v = op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
+        want_w = op.rate if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
+        vmax, wmax = np.asarray(self.p['body_control.max_speed']), np.asarray(self.p['body_control.max_rate'])
+        self._velocity += np.clip(want_v - self._velocity, -ramp * vmax, ramp * vmax)
+        self._rate += np.clip(want_w - self._rate, -ramp * wmax, ramp * wmax)
+        u_g = R.gravity_direction(roll, pitch)
+        base = R.gravity_wrench(u_g, self.mass, self.g, self.cg)
+        # Altitude force along the path-frame vertical, attitude torques about body x, y (Eq. 23-24).
+        up = -u_g
+        base[:3] += self._rule_out[0] * up
+        base[3:5] += self._rule_out[1:]
+        oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
+        oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
+        if self.mode == 'utility':
+            oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
+        cg_xy = self.cg[:2]
+        failed = []
+
+        def distribute(f, w):
+            try:
+                return self._distribute(f, w, joints)
+            except InfeasibleDistribution as exc:
+                failed.append(str(exc))
+                return None
+
+        def check(f, forces):
+            if forces is None:
+                out = FZ.Feasibility(upward_force=True)
+                out.messages.append(failed[-1])
+                return out
+            return self._check(f, forces, joints, cg_xy)
+
+        forces, wrench, feas, scale, stab = FZ.feasible_distribution(
+            distribute, feet, base, oper, check, cg_xy=cg_xy,
+            stabilising_gain=self.p['body_control.stabilising_gain'],
+            stabilising_max=self.p['body_control.stabilising_max'])
+        if scale < 1.0:
+            msgs.append(f'operator share scaled to {scale:.2f}: ' + '; '.join(feas.messages))
+        if forces is None or not feas.feasible and self.method == 'qp':
+            out = self._hold(t0, support, f_roll, f_pitch, msgs + ['infeasible distribution: holding last safe forces'])
+            out.feasibility = feas
+            return out
+        result = {i: forces[k] for k, i in enumerate(support)}
+        self._last_forces = result
+        return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
+                          tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages)
+
+    def _hold(self, t0, support, roll, pitch, msgs) -> BodyOutput:
+        held = {i: f for i, f in self._last_forces.items() if i in support}
+        feas = FZ.Feasibility(upward_force=True, change_support_set=True, messages=list(msgs))
+        return BodyOutput(held, np.zeros(6), np.zeros(6), feas, 0.0, support, float('nan'), roll, pitch,
+                          (0, 0, 0), time.perf_counter() - t0, held=True, messages=msgs)

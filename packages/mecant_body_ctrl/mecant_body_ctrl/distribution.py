@@ -1,0 +1,354 @@
+"""Leg force distribution (thesis 4.3, 4.3.1, App. B, C).
+
+Public API (names fixed; users and tests call them):
+
+* :func:`pseudoinverse` — minimum norm over all 3N components (Eq. 34-38).
+* :func:`two_phase` — horizontal forces first, then vertical forces with the
+  corrected torques (Eq. 39-53), closed form of App. B and C built on the sums
+  of Eq. 41-43; optimisation plane ``"body"``, ``"terrain"`` (Eq. 54-55) or
+  ``"force_normal"`` (Eq. 56-57).
+* :func:`qp` — OSQP with unilateral support, a friction pyramid and actuator
+  limits (see :class:`QPDistributor`).
+
+``feet`` is an (N, 3) array of supporting foot positions in the body frame,
+N = 3..6; ``wrench`` is (6,) [Fx, Fy, Fz, Tx, Ty, Tz] with torques r x F
+(Eq. 31-33). Each returns an (N, 3) array of the forces the ground exerts on
+the feet. Bad geometry raises ``ValueError`` naming the problem.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import InfeasibleDistribution
+
+__all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant', 'plane_rotation',
+           'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs']
+
+PLANES = ('body', 'terrain', 'force_normal')
+
+
+def check_inputs(feet, wrench) -> tuple[np.ndarray, np.ndarray]:
+    """Validate shapes and values; return float arrays. Raises ValueError naming the problem."""
+    feet = np.asarray(feet, dtype=float)
+    wrench = np.asarray(wrench, dtype=float)
+    if feet.ndim != 2 or feet.shape[1] != 3:
+        raise ValueError(f'feet must have shape (N, 3), got {feet.shape}')
+    if not 3 <= feet.shape[0] <= 6:
+        raise ValueError(f'need 3 to 6 supporting feet, got {feet.shape[0]}')
+    if wrench.shape != (6,):
+        raise ValueError(f'wrench must have shape (6,), got {wrench.shape}')
+    if not np.all(np.isfinite(feet)):
+        raise ValueError('feet contain NaN or inf')
+    if not np.all(np.isfinite(wrench)):
+        raise ValueError('wrench contains NaN or inf')
+    xy = feet[:, :2] - feet[:, :2].mean(axis=0)
+    sv = np.linalg.svd(xy, compute_uv=False)
+    if sv[-1] < 1e-3 * max(sv[0], 1e-9) or sv[0] < 1e-6:
+        raise ValueError('feet are collinear (or coincide) in the XY plane: the support has no area')
+    return feet, wrench
+
+
+def equilibrium_matrix(feet: np.ndarray) -> np.ndarray:
+    """Matrix A of Eq. 34-35 (6 x 3N), columns [F1x..FNx, F1y..FNy, F1z..FNz].
+
+    Row 5 uses -r_Nx in its last entry (the thesis prints r_Nx; DESIGN §4).
+    """
+    x, y, z = feet.T
+    n = len(feet)
+    one, zero = np.ones(n), np.zeros(n)
+    return np.array([
+        np.r_[one, zero, zero],
+        np.r_[zero, one, zero],
+        np.r_[zero, zero, one],
+        np.r_[zero, -z, y],
+        np.r_[z, zero, -x],
+        np.r_[-y, x, zero],
+    ])
+
+
+def resultant(feet, forces) -> np.ndarray:
+    """Wrench produced by leg forces: sum F and sum r x F (Eq. 28-33)."""
+    feet = np.asarray(feet, float)
+    forces = np.asarray(forces, float)
+    return np.r_[forces.sum(axis=0), np.cross(feet, forces).sum(axis=0)]
+
+
+def pseudoinverse(feet, wrench) -> np.ndarray:
+    """Minimum-norm leg forces over all 3N components (Eq. 37-38 with V_n = 0)."""
+    feet, wrench = check_inputs(feet, wrench)
+    a = equilibrium_matrix(feet)
+    f = a.T @ np.linalg.solve(a @ a.T, wrench)
+    return f.reshape(3, -1).T
+
+
+# --- two-phase closed form ------------------------------------------------------
+
+def _rotation(theta: float, alpha: float) -> np.ndarray:
+    """P of Eq. 54: body -> optimisation frame, rotation theta about Y, alpha about X."""
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+    return np.array([[ct, sa * st, ca * st],
+                     [0.0, ca, -sa],
+                     [-st, sa * ct, ca * ct]])
+
+
+def plane_rotation(normal) -> np.ndarray:
+    """P (Eq. 54) whose optimisation XY plane is perpendicular to ``normal`` (P @ normal ∥ +z).
+
+    The thesis gives the plane's inclination angles (Eq. 56-57: theta =
+    atan(Fx/Fz), alpha = -atan(Fy/Fz)); the rotation that takes body vectors
+    *into* that plane uses the opposite signs, and the exact angle about Y
+    uses the YZ length so that the rotated normal has no X component.
+    """
+    nx, ny, nz = np.asarray(normal, float)
+    if nz <= 0:
+        raise ValueError(f'optimisation plane normal must point up (z > 0), got {normal}')
+    alpha = math.atan2(ny, nz)
+    theta = -math.atan2(nx, math.hypot(ny, nz))
+    return _rotation(theta, alpha)
+
+
+def terrain_normal_from_feet(feet) -> np.ndarray:
+    """Unit normal (z > 0) of the least-squares plane z = a x + b y + c through the feet (4.3.1)."""
+    feet = np.asarray(feet, float)
+    m = np.c_[feet[:, :2], np.ones(len(feet))]
+    (a, b, _), *_ = np.linalg.lstsq(m, feet[:, 2], rcond=None)
+    n = np.array([-a, -b, 1.0])
+    return n / np.linalg.norm(n)
+
+
+def _horizontal(x, y, fx, fy, tz):
+    """Phase 1 closed form (App. B, Eq. 44-45, 51-52): min-norm F_x, F_y for Fx, Fy, Tz.
+
+    (B B^T)^-1 by its adjugate over the sums sx, sy, s2x + s2y; then
+    F_ix = u0 - r_iy u2, F_iy = u1 + r_ix u2 with u = (B B^T)^-1 W_hor.
+    """
+    n = len(x)
+    sx, sy = x.sum(), y.sum()
+    ns2xy = n * (x @ x + y @ y)
+    xpx, ypy = ns2xy - sx * sx, ns2xy - sy * sy          # App. B Eq. 8
+    sxsy = sx * sy
+    det = n * (ns2xy - sx * sx - sy * sy)                # Eq. 45
+    u0 = (xpx * fx - sxsy * fy + n * sy * tz) / det
+    u1 = (-sxsy * fx + ypy * fy - n * sx * tz) / det
+    u2 = (n * sy * fx - n * sx * fy + n * n * tz) / det
+    return u0 - y * u2, u1 + x * u2
+
+
+def _vertical(x, y, fz, tx, ty):
+    """Phase 2 closed form (App. C, Eq. 48-50, 53): min-norm F_z for Fz and corrected Tx, Ty.
+
+    (C C^T)^-1 by its adjugate with k1..k6 (App. C Eq. 9-14);
+    F_iz = v0 + r_iy v1 - r_ix v2 with v = (C C^T)^-1 W_vert.
+    """
+    n = len(x)
+    sx, sy = x.sum(), y.sum()
+    s2x, s2y, sxy = x @ x, y @ y, x @ y
+    k1 = sxy * sy - s2y * sx
+    k2 = sxy * sx - s2x * sy
+    k3 = s2x * s2y - sxy * sxy          # App. C Eq. 11 (printed as s2x s2y - sx^2)
+    k4 = sx * sy - n * sxy
+    k5 = n * s2x - sx * sx
+    k6 = n * s2y - sy * sy
+    det = n * s2x * s2y + 2 * sx * sy * sxy - s2x * sy * sy - n * sxy * sxy - s2y * sx * sx   # Eq. 50
+    # Rows of the symmetric adjugate of C C^T = [[N, sy, -sx], [sy, s2y, -sxy], [-sx, -sxy, s2x]]
+    v0 = (k3 * fz + k2 * tx - k1 * ty) / det
+    v1 = (k2 * fz + k5 * tx - k4 * ty) / det
+    v2 = (-k1 * fz - k4 * tx + k6 * ty) / det
+    return v0 + y * v1 - x * v2
+
+
+def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndarray:
+    """Two-phase distribution (4.3): horizontal, then vertical with corrected torques.
+
+    ``plane`` selects the first-phase plane: ``"body"`` (body XY), ``"terrain"``
+    (Eq. 54-55; ``terrain_normal`` in the body frame or, when None, the
+    least-squares plane through the feet) or ``"force_normal"`` (Eq. 56-57,
+    perpendicular to the force reference).
+    """
+    feet, wrench = check_inputs(feet, wrench)
+    if plane == 'body':
+        rot = None
+    elif plane == 'terrain':
+        normal = terrain_normal_from_feet(feet) if terrain_normal is None else np.asarray(terrain_normal, float)
+        if normal.shape != (3,) or not np.all(np.isfinite(normal)):
+            raise ValueError(f'terrain_normal must be a finite 3-vector, got {terrain_normal!r}')
+        rot = plane_rotation(normal)
+    elif plane == 'force_normal':
+        if wrench[2] <= 0:
+            raise ValueError('plane="force_normal" needs an upward force reference (Fz > 0)')
+        rot = plane_rotation(wrench[:3])
+    else:
+        raise ValueError(f'unknown plane {plane!r}; expected one of {", ".join(PLANES)}')
+    if rot is not None:
+        feet = feet @ rot.T
+        wrench = np.r_[rot @ wrench[:3], rot @ wrench[3:]]
+    x, y, z = feet.T
+    fx, fy = _horizontal(x, y, wrench[0], wrench[1], wrench[5])
+    tx = wrench[3] + z @ fy          # Eq. 46
+    ty = wrench[4] - z @ fx          # Eq. 47
+    fz = _vertical(x, y, wrench[2], tx, ty)
+    forces = np.c_[fx, fy, fz]
+    return forces if rot is None else forces @ rot     # P^-1 = P^T (Eq. 55)
+
+
+# --- quadratic program ---------------------------------------------------------------
+
+class QPDistributor:
+    """OSQP leg force distribution with the constraints the pseudoinverse lacks.
+
+    Cost: the thesis's aim — small tangential forces (weight ``w_tangential``)
+    and evenly shared normal forces — as 0.5 f^T H f with H diagonal in the
+    terrain frame. Constraints: the wrench exactly (Eq. 34); F_n >= f_min;
+    the friction pyramid |F_t1|, |F_t2| <= mu F_n in the terrain frame; and,
+    when joint states are given, the actuator limits of Table 1 through each
+    leg's Jacobian (tau = -J^T F, App. A Eq. 16, F being the ground's force).
+
+    Set up once per support-set size (the sparsity pattern depends on N only);
+    each call updates the matrix values and bounds and warm-starts from the
+    previous solution. Infeasible problems raise
+    :class:`~mecant_body_ctrl.errors.InfeasibleDistribution`; a solution is
+    checked against every constraint before it is returned.
+    """
+
+    def __init__(self, mu: float = 0.5, min_normal: float = 200.0, w_tangential: float = 10.0,
+                 eps: float = 1e-7, tolerance: float = 1.0):
+        if not (0 < mu <= 5):
+            raise ValueError(f'mu must be in (0, 5], got {mu}')
+        if min_normal < 0:
+            raise ValueError(f'min_normal must be >= 0, got {min_normal}')
+        self.mu, self.min_normal, self.w_t = float(mu), float(min_normal), float(w_tangential)
+        self.eps, self.tolerance = eps, tolerance   # solver and check tolerance [N]
+        self._solvers: dict[int, object] = {}
+        self.setups = 0
+
+    def _matrices(self, feet, rot, jac):
+        """Dense constraint matrix rows: wrench (6), per foot [normal, 4 pyramid, 3 actuator]."""
+        n = len(feet)
+        a_eq = equilibrium_matrix(feet)
+        # Reorder A's columns to per-foot [x, y, z] blocks.
+        perm = np.array([[i, n + i, 2 * n + i] for i in range(n)]).ravel()
+        a_eq = a_eq[:, perm]
+        rows = [a_eq]
+        t1, t2, nn = rot                     # rows of P: tangential axes and normal in the body frame
+        blk = np.zeros((8 * n, 3 * n))
+        for i in range(n):
+            c = slice(3 * i, 3 * i + 3)
+            r = 8 * i
+            blk[r, c] = nn
+            blk[r + 1, c] = t1 - self.mu * nn
+            blk[r + 2, c] = -t1 - self.mu * nn
+            blk[r + 3, c] = t2 - self.mu * nn
+            blk[r + 4, c] = -t2 - self.mu * nn
+            blk[r + 5:r + 8, c] = -jac[i].T
+        rows.append(blk)
+        a = np.vstack(rows)
+        h = np.zeros((3 * n, 3 * n))
+        w = np.diag([self.w_t, self.w_t, 1.0])
+        for i in range(n):
+            h[3 * i:3 * i + 3, 3 * i:3 * i + 3] = rot.T @ w @ rot
+        return a, h
+
+    @staticmethod
+    def _pattern_a(n):
+        """Structural non-zeros of the constraint matrix for N feet."""
+        pat = np.zeros((6 + 8 * n, 3 * n), bool)
+        pat[:6] = True
+        for i in range(n):
+            pat[6 + 8 * i:14 + 8 * i, 3 * i:3 * i + 3] = True
+        return pat
+
+    @staticmethod
+    def _pattern_h(n):
+        pat = np.zeros((3 * n, 3 * n), bool)
+        for i in range(n):
+            pat[3 * i:3 * i + 3, 3 * i:3 * i + 3] = np.triu(np.ones((3, 3), bool))
+        return pat
+
+    @staticmethod
+    def _with_pattern(dense, pattern):
+        """CSC matrix holding ``dense`` on every structural entry of ``pattern`` (zeros kept)."""
+        import scipy.sparse as sp
+        rows, cols = np.nonzero(pattern)
+        return sp.csc_matrix((dense[rows, cols], (rows, cols)), shape=dense.shape)
+
+    def solve(self, feet, wrench, terrain_normal=None, jacobians=None, actuator_limits=None) -> np.ndarray:
+        """Distribute ``wrench`` over ``feet``; see the class docstring.
+
+        ``jacobians``: (N, 3, 3) leg Jacobians (App. A Eq. 15, body-frame axes);
+        ``actuator_limits``: (N, 3, 2) [min, max] of F_r, F_v, T_r. Both or neither.
+        """
+        import osqp
+        feet, wrench = check_inputs(feet, wrench)
+        n = len(feet)
+        normal = terrain_normal_from_feet(feet) if terrain_normal is None else np.asarray(terrain_normal, float)
+        rot = plane_rotation(normal)
+        if jacobians is None:
+            jac = np.zeros((n, 3, 3))
+            lim = np.tile([-np.inf, np.inf], (n, 3, 1))
+        else:
+            jac = np.asarray(jacobians, float)
+            lim = np.asarray(actuator_limits, float)
+            if jac.shape != (n, 3, 3) or lim.shape != (n, 3, 2):
+                raise ValueError(f'jacobians must be ({n}, 3, 3) and actuator_limits ({n}, 3, 2)')
+        a, h = self._matrices(feet, rot, jac)
+        lo = np.full(8 * n, -np.inf)
+        hi = np.zeros(8 * n)
+        lo[0::8] = self.min_normal
+        hi[0::8] = np.inf
+        for k in range(3):
+            lo[5 + k::8] = lim[:, k, 0]
+            hi[5 + k::8] = lim[:, k, 1]
+        lo = np.r_[wrench, lo]
+        hi = np.r_[wrench, hi]
+        # A fixed (structural) sparsity pattern per N, so values update in place.
+        a_sp = self._with_pattern(a, self._pattern_a(n))
+        h_sp = self._with_pattern(np.triu(h), self._pattern_h(n))
+        solver = self._solvers.get(n)
+        if solver is None:
+            solver = osqp.OSQP()
+            solver.setup(P=h_sp, q=np.zeros(3 * n), A=a_sp, l=lo, u=hi, verbose=False, warm_starting=True,
+                         eps_abs=self.eps, eps_rel=self.eps, polishing=True, max_iter=4000)
+            self._solvers[n] = solver
+            self.setups += 1
+        else:
+            solver.update(Px=h_sp.data, Ax=a_sp.data, l=lo, u=hi)
+        res = solver.solve(raise_error=False)
+        if res.info.status_val not in (1, 2):   # solved, solved inaccurate
+            raise InfeasibleDistribution(f'QP {res.info.status}: no leg forces meet the wrench with '
+                                         f'F_n >= {self.min_normal:g} N, mu = {self.mu:g} and the actuator limits')
+        f = res.x.reshape(n, 3)
+        self._verify(f, feet, wrench, rot, jac, lim)
+        return f
+
+    def _verify(self, f, feet, wrench, rot, jac, lim):
+        tol = self.tolerance
+        err = np.abs(resultant(feet, f) - wrench).max()
+        local = f @ rot.T
+        tau = -np.einsum('nij,ni->nj', jac, f)
+        bad = []
+        if err > tol * 10:
+            bad.append(f'wrench error {err:.3g}')
+        if np.any(local[:, 2] < self.min_normal - tol):
+            bad.append(f'F_n {local[:, 2].min():.1f} N below {self.min_normal:g} N')
+        if np.any(np.abs(local[:, :2]) > self.mu * local[:, 2:3] + tol):
+            bad.append('friction pyramid')
+        if np.any(tau < lim[:, :, 0] - tol) or np.any(tau > lim[:, :, 1] + tol):
+            bad.append('actuator limits')
+        if bad:
+            raise InfeasibleDistribution('QP solution violates ' + ', '.join(bad) + '; refused')
+
+
+_default_qp: dict[tuple, QPDistributor] = {}
+
+
+def qp(feet, wrench, *, mu: float = 0.5, min_normal: float = 200.0, terrain_normal=None,
+       jacobians=None, actuator_limits=None) -> np.ndarray:
+    """OSQP distribution (see :class:`QPDistributor`); one warm-started solver per (mu, min_normal)."""
+    key = (float(mu), float(min_normal))
+    dist = _default_qp.get(key)
+    if dist is None:
+        dist = _default_qp[key] = QPDistributor(mu=mu, min_normal=min_normal)
+    return dist.solve(feet, wrench, terrain_normal=terrain_normal, jacobians=jacobians,
+                      actuator_limits=actuator_limits)
