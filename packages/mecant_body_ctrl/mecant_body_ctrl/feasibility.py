@@ -39,6 +39,10 @@ class Feasibility:
         return not (self.upward_force or self.actuator_limit or self.friction_exceeded)
 
 
+def _cross(u, v) -> float:
+    return float(u[0] * v[1] - u[1] * v[0])
+
+
 def _hull(points: np.ndarray) -> np.ndarray:
     """Convex hull (counter-clockwise) of 2-D points, monotone chain."""
     pts = sorted(map(tuple, points))
@@ -48,7 +52,7 @@ def _hull(points: np.ndarray) -> np.ndarray:
     def half(seq):
         out = []
         for p in seq:
-            while len(out) >= 2 and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
+            while len(out) >= 2 and _cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-2])) <= 0:
                 out.pop()
             out.append(p)
         return out
@@ -63,7 +67,7 @@ def stability_margin(feet, cg_xy=(0.0, 0.0)) -> float:
     d = np.inf
     for a, b in zip(hull, np.roll(hull, -1, axis=0)):
         e = b - a
-        d = min(d, np.cross(e, c - a) / np.linalg.norm(e))   # left of a CCW edge = inside
+        d = min(d, _cross(e, c - a) / np.linalg.norm(e))   # left of a CCW edge = inside
     return float(d)
 
 

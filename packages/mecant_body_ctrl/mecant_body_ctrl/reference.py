@@ -133,6 +133,11 @@ class HybridMedianFilter:
 
 IDLE, ACCELERATING, BRAKING = 0, 1, 2
 
+#: A correction starts when |error| leaves the dead zone and ends when it is
+#: back inside RELEASE_FRACTION of it: the dead zone's own hysteresis (4.1.3),
+#: so a signal sitting on the edge does not switch the correction every interval.
+RELEASE_FRACTION = 0.5
+
 
 @dataclass
 class RuleParams:
@@ -227,15 +232,17 @@ class RuleController:
                 self.output = 0.0
             return self.output
         if self.state == ACCELERATING:
-            if self._hold:
+            if self._hold:                                       # the extra interval against chatter
                 self._hold = 0
-                self.state, self.direction, self.output = IDLE, 0, 0.0
-                return 0.0
-            if error * self.direction <= 0:                      # overshoot: stop
+                if abs(error) <= RELEASE_FRACTION * p.dead_zone:
+                    self.state, self.direction, self.output = IDLE, 0, 0.0
+                    return 0.0
+            if error * self.direction <= 0 or abs(error) <= RELEASE_FRACTION * p.dead_zone:   # overshoot or well inside
                 return self._release()
             if abs(error) < p.braking_distance:
-                if toward < p.brake_speed:
-                    return self._release()                       # slow: no braking needed
+                if toward < p.brake_speed:                       # slow: keep the (small) Fig. 19 correction
+                    self.output = self._accelerate(error, level)
+                    return self.output
                 self.state = BRAKING
                 steps = p.brake_steps
                 if self.vertical and ((level > p.high_level and self.direction > 0) or self.direction < 0):
