@@ -67,13 +67,19 @@ def test_rule_controller_corrects_and_brakes():
 def test_rule_controller_does_not_chatter_on_the_dead_zone_edge():
     c = R.RuleController(rule())
     edge = c.p.dead_zone
-    outputs = [c.step(edge * (1.02 if k % 2 else 0.98), 0.0) for k in range(40)]
-    switches = sum((a != 0) != (b != 0) for a, b in zip(outputs, outputs[1:]))
+    active = []
+    for k in range(40):
+        c.step(edge * (1.02 if k % 2 else 0.98), 0.0)
+        active.append(c.state != R.IDLE)
+    switches = sum(a != b for a, b in zip(active, active[1:]))
     assert switches <= 3       # a naive dead-zone switch toggles 39 times
     rng = np.random.default_rng(0)
     c.reset()
-    outputs = [c.step(edge * (1.0 + 0.03 * rng.standard_normal()), 0.0) for _ in range(100)]
-    switches = sum((a != 0) != (b != 0) for a, b in zip(outputs, outputs[1:]))
+    active = []
+    for _ in range(100):
+        c.step(edge * (1.0 + 0.03 * rng.standard_normal()), 0.0)
+        active.append(c.state != R.IDLE)
+    switches = sum(a != b for a, b in zip(active, active[1:]))
     assert switches <= 10      # noise around the edge: naive switching toggles ~50 times
 
 
