@@ -29,25 +29,32 @@ __all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant'
 PLANES = ('body', 'terrain', 'force_normal')
 
 
-def check_inputs(feet, wrench) -> tuple[np.ndarray, np.ndarray]:
+def check_inputs(feet, wrench, area: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Validate shapes and values; return float arrays. Raises ValueError naming the problem."""
     feet = np.asarray(feet, dtype=float)
     wrench = np.asarray(wrench, dtype=float)
     if feet.ndim != 2 or feet.shape[1] != 3:
         raise ValueError(f'feet must have shape (N, 3), got {feet.shape}')
-    if not 3 <= feet.shape[0] <= 6:
-        raise ValueError(f'need 3 to 6 supporting feet, got {feet.shape[0]}')
+    n = feet.shape[0]
+    if not 3 <= n <= 6:
+        raise ValueError(f'need 3 to 6 supporting feet, got {n}')
     if wrench.shape != (6,):
         raise ValueError(f'wrench must have shape (6,), got {wrench.shape}')
-    if not np.all(np.isfinite(feet)):
+    if not math.isfinite(float(feet.sum())):
         raise ValueError('feet contain NaN or inf')
-    if not np.all(np.isfinite(wrench)):
+    if not math.isfinite(float(wrench.sum())):
         raise ValueError('wrench contains NaN or inf')
-    xy = feet[:, :2] - feet[:, :2].mean(axis=0)
-    sv = np.linalg.svd(xy, compute_uv=False)
-    if sv[-1] < 1e-3 * max(sv[0], 1e-9) or sv[0] < 1e-6:
-        raise ValueError('feet are collinear (or coincide) in the XY plane: the support has no area')
+    if area:
+        _check_area(n, _sums(feet[:, 0].tolist(), feet[:, 1].tolist()))
     return feet, wrench
+
+
+def _check_area(n, sums) -> None:
+    """Collinear or coincident feet make B B^T and C C^T singular (Eq. 45, 50)."""
+    sx, sy, s2x, s2y, sxy = sums
+    cxx, cyy, cxy = s2x - sx * sx / n, s2y - sy * sy / n, sxy - sx * sy / n
+    if cxx + cyy < 1e-12 or cxx * cyy - cxy * cxy < 1e-6 * (cxx + cyy) ** 2:
+        raise ValueError('feet are collinear (or coincide) in the XY plane: the support has no area')
 
 
 def equilibrium_matrix(feet: np.ndarray) -> np.ndarray:
@@ -85,78 +92,81 @@ def pseudoinverse(feet, wrench) -> np.ndarray:
 
 # --- two-phase closed form ------------------------------------------------------
 
-def _rotation(theta: float, alpha: float) -> np.ndarray:
-    """P of Eq. 54: body -> optimisation frame, rotation theta about Y, alpha about X."""
-    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
-    return np.array([[ct, sa * st, ca * st],
-                     [0.0, ca, -sa],
-                     [-st, sa * ct, ca * ct]])
-
-
 def plane_rotation(normal) -> np.ndarray:
-    """P (Eq. 54) whose optimisation XY plane is perpendicular to ``normal`` (P @ normal ∥ +z).
+    """P (Eq. 54, rotation theta about Y after alpha about X) whose optimisation XY plane is perpendicular to ``normal`` (P @ normal ∥ +z).
 
     The thesis gives the plane's inclination angles (Eq. 56-57: theta =
     atan(Fx/Fz), alpha = -atan(Fy/Fz)); the rotation that takes body vectors
     *into* that plane uses the opposite signs, and the exact angle about Y
     uses the YZ length so that the rotated normal has no X component.
     """
-    nx, ny, nz = np.asarray(normal, float)
-    if nz <= 0:
+    nx, ny, nz = (float(v) for v in normal)
+    if not nz > 0:
         raise ValueError(f'optimisation plane normal must point up (z > 0), got {normal}')
-    alpha = math.atan2(ny, nz)
-    theta = -math.atan2(nx, math.hypot(ny, nz))
-    return _rotation(theta, alpha)
+    m = math.hypot(ny, nz)
+    length = math.hypot(nx, m)
+    ca, sa = nz / m, ny / m                 # alpha = atan2(ny, nz), without trigonometry
+    ct, st = m / length, -nx / length       # theta = -atan2(nx, m)
+    return np.array([[ct, sa * st, ca * st],
+                     [0.0, ca, -sa],
+                     [-st, sa * ct, ca * ct]])
 
 
 def terrain_normal_from_feet(feet) -> np.ndarray:
     """Unit normal (z > 0) of the least-squares plane z = a x + b y + c through the feet (4.3.1)."""
     feet = np.asarray(feet, float)
-    m = np.c_[feet[:, :2], np.ones(len(feet))]
-    (a, b, _), *_ = np.linalg.lstsq(m, feet[:, 2], rcond=None)
+    m = np.ones((len(feet), 3))
+    m[:, :2] = feet[:, :2]
+    a, b, _ = np.linalg.solve(m.T @ m, m.T @ feet[:, 2])
     n = np.array([-a, -b, 1.0])
     return n / np.linalg.norm(n)
 
 
-def _horizontal(x, y, fx, fy, tz):
+def _sums(x, y):
+    """The sums of Eq. 41-43 that both phases use (Python floats: N <= 6)."""
+    sx, sy = sum(x), sum(y)
+    s2x = sum(a * a for a in x)
+    s2y = sum(b * b for b in y)
+    sxy = sum(a * b for a, b in zip(x, y))
+    return sx, sy, s2x, s2y, sxy
+
+
+def _horizontal(x, y, sums, fx, fy, tz):
     """Phase 1 closed form (App. B, Eq. 44-45, 51-52): min-norm F_x, F_y for Fx, Fy, Tz.
 
     (B B^T)^-1 by its adjugate over the sums sx, sy, s2x + s2y; then
     F_ix = u0 - r_iy u2, F_iy = u1 + r_ix u2 with u = (B B^T)^-1 W_hor.
     """
     n = len(x)
-    sx, sy = x.sum(), y.sum()
-    ns2xy = n * (x @ x + y @ y)
+    sx, sy, s2x, s2y, _ = sums
+    ns2xy = n * (s2x + s2y)
     xpx, ypy = ns2xy - sx * sx, ns2xy - sy * sy          # App. B Eq. 8
     sxsy = sx * sy
     det = n * (ns2xy - sx * sx - sy * sy)                # Eq. 45
     u0 = (xpx * fx - sxsy * fy + n * sy * tz) / det
     u1 = (-sxsy * fx + ypy * fy - n * sx * tz) / det
     u2 = (n * sy * fx - n * sx * fy + n * n * tz) / det
-    return u0 - y * u2, u1 + x * u2
+    return [u0 - b * u2 for b in y], [u1 + a * u2 for a in x]
 
 
-def _vertical(x, y, fz, tx, ty):
+def _vertical(x, y, sums, fz, tx, ty):
     """Phase 2 closed form (App. C, Eq. 48-50, 53): min-norm F_z for Fz and corrected Tx, Ty.
 
-    (C C^T)^-1 by its adjugate with k1..k6 (App. C Eq. 9-14);
-    F_iz = v0 + r_iy v1 - r_ix v2 with v = (C C^T)^-1 W_vert.
+    F_iz = det^-1 [(k1 r_ix + k2 r_iy + k3) Fz + (k4 r_ix + k5 r_iy + k2) Tx
+    - (k6 r_ix + k4 r_iy + k1) Ty] with k1..k6 of App. C Eq. 9-14 (k3 printed
+    there as s2x s2y - sx^2; it is s2x s2y - sxy^2, the cofactor of C C^T).
     """
     n = len(x)
-    sx, sy = x.sum(), y.sum()
-    s2x, s2y, sxy = x @ x, y @ y, x @ y
+    sx, sy, s2x, s2y, sxy = sums
     k1 = sxy * sy - s2y * sx
     k2 = sxy * sx - s2x * sy
-    k3 = s2x * s2y - sxy * sxy          # App. C Eq. 11 (printed as s2x s2y - sx^2)
+    k3 = s2x * s2y - sxy * sxy
     k4 = sx * sy - n * sxy
     k5 = n * s2x - sx * sx
     k6 = n * s2y - sy * sy
     det = n * s2x * s2y + 2 * sx * sy * sxy - s2x * sy * sy - n * sxy * sxy - s2y * sx * sx   # Eq. 50
-    # Rows of the symmetric adjugate of C C^T = [[N, sy, -sx], [sy, s2y, -sxy], [-sx, -sxy, s2x]]
-    v0 = (k3 * fz + k2 * tx - k1 * ty) / det
-    v1 = (k2 * fz + k5 * tx - k4 * ty) / det
-    v2 = (-k1 * fz - k4 * tx + k6 * ty) / det
-    return v0 + y * v1 - x * v2
+    a_fz, a_tx, a_ty = k1 * fz + k4 * tx - k6 * ty, k2 * fz + k5 * tx - k4 * ty, k3 * fz + k2 * tx - k1 * ty
+    return [(a_fz * a + a_tx * b + a_ty) / det for a, b in zip(x, y)]
 
 
 def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndarray:
@@ -167,7 +177,7 @@ def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndar
     least-squares plane through the feet) or ``"force_normal"`` (Eq. 56-57,
     perpendicular to the force reference).
     """
-    feet, wrench = check_inputs(feet, wrench)
+    feet, wrench = check_inputs(feet, wrench, area=False)
     if plane == 'body':
         rot = None
     elif plane == 'terrain':
@@ -183,13 +193,16 @@ def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndar
         raise ValueError(f'unknown plane {plane!r}; expected one of {", ".join(PLANES)}')
     if rot is not None:
         feet = feet @ rot.T
-        wrench = np.r_[rot @ wrench[:3], rot @ wrench[3:]]
-    x, y, z = feet.T
-    fx, fy = _horizontal(x, y, wrench[0], wrench[1], wrench[5])
-    tx = wrench[3] + z @ fy          # Eq. 46
-    ty = wrench[4] - z @ fx          # Eq. 47
-    fz = _vertical(x, y, wrench[2], tx, ty)
-    forces = np.c_[fx, fy, fz]
+        wrench = (wrench.reshape(2, 3) @ rot.T).ravel()
+    x, y, z = feet[:, 0].tolist(), feet[:, 1].tolist(), feet[:, 2].tolist()
+    w = wrench.tolist()
+    sums = _sums(x, y)
+    _check_area(len(x), sums)
+    fx, fy = _horizontal(x, y, sums, w[0], w[1], w[5])
+    tx = w[3] + sum(a * b for a, b in zip(z, fy))        # Eq. 46
+    ty = w[4] - sum(a * b for a, b in zip(z, fx))        # Eq. 47
+    fz = _vertical(x, y, sums, w[2], tx, ty)
+    forces = np.array([fx, fy, fz]).T
     return forces if rot is None else forces @ rot     # P^-1 = P^T (Eq. 55)
 
 
@@ -224,54 +237,52 @@ class QPDistributor:
         self.setups = 0
 
     def _matrices(self, feet, rot, jac):
-        """Dense constraint matrix rows: wrench (6), per foot [normal, 4 pyramid, 3 actuator]."""
+        """Dense cost H and constraint matrix: wrench rows (6), then per foot
+        [normal, 4 pyramid faces, 3 actuator forces] acting on its [x, y, z]."""
         n = len(feet)
-        a_eq = equilibrium_matrix(feet)
-        # Reorder A's columns to per-foot [x, y, z] blocks.
-        perm = np.array([[i, n + i, 2 * n + i] for i in range(n)]).ravel()
-        a_eq = a_eq[:, perm]
-        rows = [a_eq]
-        t1, t2, nn = rot                     # rows of P: tangential axes and normal in the body frame
-        blk = np.zeros((8 * n, 3 * n))
-        for i in range(n):
-            c = slice(3 * i, 3 * i + 3)
-            r = 8 * i
-            blk[r, c] = nn
-            blk[r + 1, c] = t1 - self.mu * nn
-            blk[r + 2, c] = -t1 - self.mu * nn
-            blk[r + 3, c] = t2 - self.mu * nn
-            blk[r + 4, c] = -t2 - self.mu * nn
-            blk[r + 5:r + 8, c] = -jac[i].T
-        rows.append(blk)
-        a = np.vstack(rows)
+        a = np.zeros((6 + 8 * n, 3 * n))
+        x, y, z = feet.T
+        a[0, 0::3] = a[1, 1::3] = a[2, 2::3] = 1.0
+        a[3, 1::3], a[3, 2::3] = -z, y          # Tx = y Fz - z Fy
+        a[4, 0::3], a[4, 2::3] = z, -x          # Ty = z Fx - x Fz (row 5 of Eq. 35, corrected)
+        a[5, 0::3], a[5, 1::3] = -y, x          # Tz = x Fy - y Fx
+        t1, t2, nn = rot                        # rows of P: tangential axes and normal, body frame
+        face = np.array([nn, t1 - self.mu * nn, -t1 - self.mu * nn, t2 - self.mu * nn, -t2 - self.mu * nn])
+        w = rot.T @ np.diag([self.w_t, self.w_t, 1.0]) @ rot
         h = np.zeros((3 * n, 3 * n))
-        w = np.diag([self.w_t, self.w_t, 1.0])
         for i in range(n):
-            h[3 * i:3 * i + 3, 3 * i:3 * i + 3] = rot.T @ w @ rot
+            r, c = 6 + 8 * i, slice(3 * i, 3 * i + 3)
+            a[r:r + 5, c] = face
+            a[r + 5:r + 8, c] = -jac[i].T
+            h[c, c] = w
         return a, h
 
-    @staticmethod
-    def _pattern_a(n):
-        """Structural non-zeros of the constraint matrix for N feet."""
-        pat = np.zeros((6 + 8 * n, 3 * n), bool)
-        pat[:6] = True
-        for i in range(n):
-            pat[6 + 8 * i:14 + 8 * i, 3 * i:3 * i + 3] = True
-        return pat
+    def _setup(self, n, a, h, lo, hi):
+        """Create the solver for N feet on the structural sparsity pattern, once.
 
-    @staticmethod
-    def _pattern_h(n):
-        pat = np.zeros((3 * n, 3 * n), bool)
-        for i in range(n):
-            pat[3 * i:3 * i + 3, 3 * i:3 * i + 3] = np.triu(np.ones((3, 3), bool))
-        return pat
-
-    @staticmethod
-    def _with_pattern(dense, pattern):
-        """CSC matrix holding ``dense`` on every structural entry of ``pattern`` (zeros kept)."""
+        Returns the solver and, for A and the upper triangle of H, the (row,
+        col) indices in CSC data order, so later calls update values in place.
+        """
+        import osqp
         import scipy.sparse as sp
-        rows, cols = np.nonzero(pattern)
-        return sp.csc_matrix((dense[rows, cols], (rows, cols)), shape=dense.shape)
+        pat_a = np.zeros(a.shape, bool)
+        pat_a[:6] = True
+        pat_h = np.zeros(h.shape, bool)
+        for i in range(n):
+            pat_a[6 + 8 * i:14 + 8 * i, 3 * i:3 * i + 3] = True
+            pat_h[3 * i:3 * i + 3, 3 * i:3 * i + 3] = np.triu(np.ones((3, 3), bool))
+        maps = []
+        for pat in (pat_a, pat_h):
+            cols, rows = np.nonzero(pat.T)           # column-major = CSC data order
+            maps.append((rows, cols))
+        (ar, ac), (hr, hc) = maps
+        a_sp = sp.csc_matrix((a[ar, ac], (ar, ac)), shape=a.shape)
+        h_sp = sp.csc_matrix((h[hr, hc], (hr, hc)), shape=h.shape)
+        solver = osqp.OSQP()
+        solver.setup(P=h_sp, q=np.zeros(3 * n), A=a_sp, l=lo, u=hi, verbose=False, warm_starting=True,
+                     eps_abs=self.eps, eps_rel=self.eps, polishing=True, max_iter=4000)
+        self.setups += 1
+        return solver, maps
 
     def solve(self, feet, wrench, terrain_normal=None, jacobians=None, actuator_limits=None) -> np.ndarray:
         """Distribute ``wrench`` over ``feet``; see the class docstring.
@@ -279,7 +290,6 @@ class QPDistributor:
         ``jacobians``: (N, 3, 3) leg Jacobians (App. A Eq. 15, body-frame axes);
         ``actuator_limits``: (N, 3, 2) [min, max] of F_r, F_v, T_r. Both or neither.
         """
-        import osqp
         feet, wrench = check_inputs(feet, wrench)
         n = len(feet)
         normal = terrain_normal_from_feet(feet) if terrain_normal is None else np.asarray(terrain_normal, float)
@@ -293,28 +303,21 @@ class QPDistributor:
             if jac.shape != (n, 3, 3) or lim.shape != (n, 3, 2):
                 raise ValueError(f'jacobians must be ({n}, 3, 3) and actuator_limits ({n}, 3, 2)')
         a, h = self._matrices(feet, rot, jac)
-        lo = np.full(8 * n, -np.inf)
-        hi = np.zeros(8 * n)
-        lo[0::8] = self.min_normal
-        hi[0::8] = np.inf
+        lo = np.full(6 + 8 * n, -np.inf)
+        hi = np.zeros(6 + 8 * n)
+        lo[:6] = hi[:6] = wrench
+        lo[6::8] = self.min_normal
+        hi[6::8] = np.inf
         for k in range(3):
-            lo[5 + k::8] = lim[:, k, 0]
-            hi[5 + k::8] = lim[:, k, 1]
-        lo = np.r_[wrench, lo]
-        hi = np.r_[wrench, hi]
-        # A fixed (structural) sparsity pattern per N, so values update in place.
-        a_sp = self._with_pattern(a, self._pattern_a(n))
-        h_sp = self._with_pattern(np.triu(h), self._pattern_h(n))
-        solver = self._solvers.get(n)
-        if solver is None:
-            solver = osqp.OSQP()
-            solver.setup(P=h_sp, q=np.zeros(3 * n), A=a_sp, l=lo, u=hi, verbose=False, warm_starting=True,
-                         eps_abs=self.eps, eps_rel=self.eps, polishing=True, max_iter=4000)
-            self._solvers[n] = solver
-            self.setups += 1
+            lo[11 + k::8] = lim[:, k, 0]
+            hi[11 + k::8] = lim[:, k, 1]
+        entry = self._solvers.get(n)
+        if entry is None:
+            entry = self._solvers[n] = self._setup(n, a, h, lo, hi)
         else:
-            solver.update(Px=h_sp.data, Ax=a_sp.data, l=lo, u=hi)
-        res = solver.solve(raise_error=False)
+            (ar, ac), (hr, hc) = entry[1]
+            entry[0].update(Px=h[hr, hc], Ax=a[ar, ac], l=lo, u=hi)
+        res = entry[0].solve(raise_error=False)
         if res.info.status_val not in (1, 2):   # solved, solved inaccurate
             raise InfeasibleDistribution(f'QP {res.info.status}: no leg forces meet the wrench with '
                                          f'F_n >= {self.min_normal:g} N, mu = {self.mu:g} and the actuator limits')
