@@ -1,0 +1,235 @@
+"""Body controller node: ROS I/O around :class:`mecant_body_ctrl.controller.BodyController`.
+
+Subscribes ``leg_N/state`` (N = 1..6), ``imu`` and ``joy``; publishes
+``leg_N/command``, ``body/wrench_reference`` (WrenchStamped),
+``body/distribution`` (ForceDistribution), ``body/state``,
+``body/force_markers`` (MarkerArray) and ``/diagnostics``. Services
+``body/set_mode``, ``body/set_distribution_method``, ``body/set_altitude``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, Vector3, WrenchStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rcl_interfaces.msg import ParameterDescriptor
+from sensor_msgs.msg import Imu, Joy
+from visualization_msgs.msg import Marker, MarkerArray
+
+from mecant_leg_ctrl.ros_params import declare_machine_parameters
+from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
+from mecant_msgs.srv import SetAltitude, SetBodyMode, SetDistributionMethod
+
+from .controller import METHODS, MODES, BodyController, LegInput, Operator
+from .distribution import PLANES
+
+LEGS = range(1, 7)
+JOY_TIMEOUT = 0.5          # [s] no /joy for this long counts as dead-man released
+
+
+def _finite(*values) -> bool:
+    return all(math.isfinite(v) for v in values)
+
+
+class BodyControllerNode(Node):
+    """Thin node: messages, parameters and timers only."""
+
+    def __init__(self, **kwargs):
+        super().__init__('body_controller', **kwargs)
+        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.'))
+        self.joy_map = {name: self.declare_parameter(f'joy.{name}', default, ParameterDescriptor(
+            description=desc, read_only=True)).value for name, default, desc in (
+            ('axis_vx', 1, 'Joy axis for forward velocity / utility u_x'),
+            ('axis_vy', 0, 'Joy axis for lateral velocity / utility u_y'),
+            ('axis_wz', 3, 'Joy axis for yaw rate'),
+            ('enable_button', 4, 'dead-man (enable) button'))}
+        self.core = BodyController(p)
+        self.legs: dict[int, LegInput] = {}
+        self.attitude = None           # (roll, pitch, gyro, stamp)
+        self.operator = Operator()
+        self._last_joy = None
+        self._bad_inputs: list[str] = []
+        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        for i in LEGS:
+            self.create_subscription(LegState, f'leg_{i}/state', lambda m, i=i: self._on_leg(i, m), reliable)
+        self.cmd_pubs = {i: self.create_publisher(LegCommand, f'leg_{i}/command', reliable) for i in LEGS}
+        self.create_subscription(Imu, 'imu', self._on_imu, qos_profile_sensor_data)
+        self.create_subscription(Joy, 'joy', self._on_joy, 10)
+        self.wrench_pub = self.create_publisher(WrenchStamped, 'body/wrench_reference', 10)
+        self.dist_pub = self.create_publisher(ForceDistribution, 'body/distribution', 10)
+        self.state_pub = self.create_publisher(BodyState, 'body/state', 10)
+        self.marker_pub = self.create_publisher(MarkerArray, 'body/force_markers', 1)
+        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_service(SetBodyMode, 'body/set_mode', self._srv_mode)
+        self.create_service(SetDistributionMethod, 'body/set_distribution_method', self._srv_method)
+        self.create_service(SetAltitude, 'body/set_altitude', self._srv_altitude)
+        self.create_timer(p['body_control.period'], self._tick)
+
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    # --- inputs -------------------------------------------------------------
+    def _reject(self, what: str) -> None:
+        self._bad_inputs.append(what)
+        self.get_logger().warn(what, throttle_duration_sec=1.0)
+
+    def _on_leg(self, topic_id: int, m: LegState) -> None:
+        if m.leg_id != topic_id:
+            return self._reject(f'leg_{topic_id}/state carries leg_id {m.leg_id}: ignored')
+        foot = np.array([m.foot_position.x, m.foot_position.y, m.foot_position.z])
+        joints = np.asarray(m.joint_position, float)
+        if not _finite(*foot, *joints) or np.abs(foot).max() > 5.0:
+            return self._reject(f'leg_{topic_id}/state foot_position or joint_position not finite/plausible')
+        stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+        self.legs[topic_id] = LegInput(foot, joints, stamp, bool(m.contact), int(m.fault))
+
+    def _on_imu(self, m: Imu) -> None:
+        q = m.orientation
+        if not _finite(q.x, q.y, q.z, q.w) or abs(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2 - 1.0) > 0.05:
+            return self._reject('imu orientation is not a finite unit quaternion')
+        roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x ** 2 + q.y ** 2))
+        pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
+        g = m.angular_velocity
+        if not _finite(g.x, g.y, g.z):
+            return self._reject('imu angular_velocity is not finite')
+        self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), self.now())
+
+    def _on_joy(self, m: Joy) -> None:
+        jm = self.joy_map
+        need = max(jm['axis_vx'], jm['axis_vy'], jm['axis_wz'])
+        if len(m.axes) <= need or len(m.buttons) <= jm['enable_button']:
+            return self._reject(f'joy: needs {need + 1} axes and {jm["enable_button"] + 1} buttons')
+        axes = [max(-1.0, min(1.0, a)) if math.isfinite(a) else 0.0 for a in m.axes]
+        vmax, wmax = self.core.p['body_control.max_speed'], self.core.p['body_control.max_rate']
+        ux, uy = axes[jm['axis_vx']], axes[jm['axis_vy']]
+        self.operator = Operator(velocity=np.array([ux * vmax[0], uy * vmax[1], 0.0]),
+                                 rate=np.array([0.0, 0.0, axes[jm['axis_wz']] * wmax[2]]),
+                                 utility=(ux, uy), deadman=bool(m.buttons[jm['enable_button']]))
+        self._last_joy = self.now()
+
+    # --- services ------------------------------------------------------------
+    def _srv_mode(self, req, res):
+        try:
+            self.core.set_mode(MODES[req.mode] if req.mode < len(MODES) else f'#{req.mode}')
+            res.success, res.message = True, f'mode {self.core.mode}'
+        except ValueError as exc:
+            res.success, res.message = False, str(exc)
+        return res
+
+    def _srv_method(self, req, res):
+        try:
+            method = METHODS[req.method] if req.method < len(METHODS) else f'#{req.method}'
+            plane = PLANES[req.plane] if req.plane < len(PLANES) else f'#{req.plane}'
+            self.core.set_method(method, plane)
+            res.success, res.message = True, f'{method}, plane {plane}'
+        except ValueError as exc:
+            res.success, res.message = False, str(exc)
+        return res
+
+    def _srv_altitude(self, req, res):
+        try:
+            self.core.set_altitude(req.altitude)
+            res.success, res.message = True, f'altitude reference {req.altitude:.3f} m'
+        except ValueError as exc:
+            res.success, res.message = False, str(exc)
+        return res
+
+    # --- the cycle ---------------------------------------------------------------
+    def _tick(self) -> None:
+        t = self.now()
+        if self._last_joy is None or t - self._last_joy > JOY_TIMEOUT:
+            self.operator.deadman = False
+        if self.attitude is None or t - self.attitude[3] > 0.2:
+            return self._diagnose(t, DiagnosticStatus.WARN, 'no fresh IMU: holding last commands', None)
+        roll, pitch, gyro, _ = self.attitude
+        try:
+            out = self.core.step(t, self.legs, roll, pitch, gyro, self.operator)
+        except ValueError as exc:
+            return self._diagnose(t, DiagnosticStatus.ERROR, f'input refused: {exc}; holding', None)
+        stamp = self.get_clock().now().to_msg()
+        for i, f in out.forces.items():
+            cmd = LegCommand(leg_id=i, mode=LegCommand.MODE_SUPPORT, force=Vector3(x=f[0], y=f[1], z=f[2]))
+            cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
+            self.cmd_pubs[i].publish(cmd)
+        self._publish_outputs(stamp, out)
+        level = DiagnosticStatus.OK if out.feasibility.feasible and not out.held else DiagnosticStatus.WARN
+        self._diagnose(t, level, '; '.join(out.messages) or 'ok', out)
+
+    def _publish_outputs(self, stamp, out) -> None:
+        w = WrenchStamped()
+        w.header.stamp, w.header.frame_id = stamp, 'base_link'
+        (w.wrench.force.x, w.wrench.force.y, w.wrench.force.z,
+         w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z) = map(float, out.wrench)
+        self.wrench_pub.publish(w)
+        d = ForceDistribution(method=METHODS.index(self.core.method), plane=PLANES.index(self.core.plane))
+        d.header = w.header
+        d.leg_ids = list(out.forces)
+        d.forces = [Vector3(x=float(f[0]), y=float(f[1]), z=float(f[2])) for f in out.forces.values()]
+        d.wrench_reference = w.wrench
+        a = out.achieved
+        (d.wrench_achieved.force.x, d.wrench_achieved.force.y, d.wrench_achieved.force.z,
+         d.wrench_achieved.torque.x, d.wrench_achieved.torque.y, d.wrench_achieved.torque.z) = map(float, a)
+        fz = out.feasibility
+        d.feasible, d.upward_force, d.actuator_limit = fz.feasible, fz.upward_force, fz.actuator_limit
+        d.friction_exceeded, d.change_support_set = fz.friction_exceeded, fz.change_support_set
+        d.operator_scale, d.stability_margin = float(out.operator_scale), float(fz.stability_margin)
+        d.max_tangential_ratio = float(min(fz.max_ratio, 1e9))
+        d.compute_time = float(out.compute_time)
+        self.dist_pub.publish(d)
+        s = BodyState(mode=MODES.index(self.core.mode), altitude=float(out.altitude),
+                      altitude_reference=self.core.altitude_ref, roll=float(out.roll), pitch=float(out.pitch),
+                      rule_state=list(out.rule_state), support_legs=list(out.support),
+                      deadman=self.operator.deadman)
+        s.header = w.header
+        self.state_pub.publish(s)
+        markers = MarkerArray()
+        for i, f in out.forces.items():
+            foot = self.legs[i].foot
+            m = Marker(ns='leg_forces', id=i, type=Marker.ARROW, action=Marker.ADD)
+            m.header = w.header
+            m.points = [Point(x=float(foot[0]), y=float(foot[1]), z=float(foot[2])),
+                        Point(x=float(foot[0] + f[0] / 5000), y=float(foot[1] + f[1] / 5000),
+                              z=float(foot[2] + f[2] / 5000))]     # 1 m per 5 kN
+            m.scale.x, m.scale.y, m.scale.z = 0.03, 0.06, 0.1
+            m.color.r, m.color.g, m.color.a = 1.0, 0.4, 1.0
+            markers.markers.append(m)
+        self.marker_pub.publish(markers)
+
+    def _diagnose(self, t, level, message, out) -> None:
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        if self._bad_inputs:
+            level = max(level, DiagnosticStatus.WARN)
+            message = f'{message}; rejected: {self._bad_inputs[-1]} ({len(self._bad_inputs)}x)'
+            self._bad_inputs.clear()
+        st = DiagnosticStatus(level=level, name='mecant/body_controller', message=message,
+                              hardware_id='mecant1')
+        if out is not None:
+            st.values = [KeyValue(key='support', value=str(out.support)),
+                         KeyValue(key='operator_scale', value=f'{out.operator_scale:.2f}'),
+                         KeyValue(key='max_tangential_ratio', value=f'{out.feasibility.max_ratio:.3f}')]
+        arr.status = [st]
+        self.diag_pub.publish(arr)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = BodyControllerNode()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

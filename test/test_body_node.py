@@ -1,0 +1,93 @@
+"""The body controller node in-process under simulated time."""
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from sensor_msgs.msg import Imu
+
+from harness import sim_time_overrides
+from mecant_body_ctrl.node import BodyControllerNode
+from mecant_leg_ctrl import kinematics as K
+from mecant_leg_ctrl import params
+from mecant_msgs.msg import LegCommand, LegState
+from mecant_msgs.srv import SetAltitude, SetDistributionMethod
+
+P = params.load()
+FEET = np.asarray(P['machine.nominal_feet']).reshape(6, 3)
+HIPS = np.asarray(P['machine.hip_positions']).reshape(6, 3)
+
+
+@pytest.fixture
+def rig(graph):
+    body = graph.add(BodyControllerNode(context=graph.context, parameter_overrides=sim_time_overrides()))
+    io = graph.node('io')
+    got = {'cmd': {}, 'wrench': [], 'diag': []}
+    for i in range(1, 7):
+        io.create_subscription(LegCommand, f'leg_{i}/command', lambda m, i=i: got['cmd'].__setitem__(i, m), 10)
+    io.create_subscription(WrenchStamped, 'body/wrench_reference', got['wrench'].append, 10)
+    io.create_subscription(DiagnosticArray, '/diagnostics', got['diag'].append, 10)
+    pubs = {i: io.create_publisher(LegState, f'leg_{i}/state', 10) for i in range(1, 7)}
+    imu = io.create_publisher(Imu, 'imu', 10)
+
+    def feed(skip=(), bad_id=None):
+        stamp = io.get_clock().now().to_msg()
+        for i in range(1, 7):
+            if i in skip:
+                continue
+            m = LegState(leg_id=bad_id if i == bad_id else i, contact=True)
+            m.header.stamp = stamp
+            m.foot_position.x, m.foot_position.y, m.foot_position.z = FEET[i - 1]
+            m.joint_position = K.inverse(FEET[i - 1] - HIPS[i - 1])
+            if i == bad_id:
+                m.leg_id = 9
+            pubs[i].publish(m)
+        msg = Imu()
+        msg.header.stamp = stamp
+        msg.orientation.w = 1.0
+        imu.publish(msg)
+    return graph, body, io, got, feed
+
+
+def run(graph, feed, seconds, **kw):
+    for _ in range(int(seconds / 0.01)):
+        feed(**kw)
+        graph.advance(0.01, step=0.01)
+
+
+def test_commands_carry_the_weight_and_wrench_is_published(rig):
+    graph, body, io, got, feed = rig
+    run(graph, feed, 0.5)
+    assert len(got['cmd']) == 6 and got['wrench']
+    total = sum(c.force.z for c in got['cmd'].values())
+    assert total == pytest.approx(1223 * 9.81, rel=0.02)
+    assert got['wrench'][-1].wrench.force.z == pytest.approx(1223 * 9.81, rel=0.02)
+
+
+def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
+    graph, body, io, got, feed = rig
+    run(graph, feed, 0.3)
+    run(graph, feed, 0.3, skip=(3,))
+    run(graph, feed, 0.15, skip=(3,), bad_id=5)       # leg 5's last good state goes stale
+    got['cmd'].clear()
+    run(graph, feed, 0.2, skip=(3,), bad_id=5)
+    assert 3 not in got['cmd'] and 5 not in got['cmd']
+    total = sum(c.force.z for c in got['cmd'].values())
+    assert total == pytest.approx(1223 * 9.81, rel=0.02)
+    assert any('leg_id 9' in s.message for d in got['diag'] for s in d.status)
+
+
+def test_services_refuse_bad_values(rig):
+    graph, body, io, got, feed = rig
+    cli = io.create_client(SetAltitude, 'body/set_altitude')
+    assert graph.spin_until(cli.service_is_ready, 5.0)
+    fut = cli.call_async(SetAltitude.Request(altitude=2.5))
+    graph.executor.spin_until_future_complete(fut, timeout_sec=5.0)
+    assert not fut.result().success and 'altitude reference 2.5' in fut.result().message
+    cli2 = io.create_client(SetDistributionMethod, 'body/set_distribution_method')
+    assert graph.spin_until(cli2.service_is_ready, 5.0)
+    fut = cli2.call_async(SetDistributionMethod.Request(method=2, plane=0))
+    graph.executor.spin_until_future_complete(fut, timeout_sec=5.0)
+    assert fut.result().success and body.core.method == 'qp'
+    fut = cli2.call_async(SetDistributionMethod.Request(method=7, plane=0))
+    graph.executor.spin_until_future_complete(fut, timeout_sec=5.0)
+    assert not fut.result().success and 'unknown distribution method' in fut.result().message
