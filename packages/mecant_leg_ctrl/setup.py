@@ -25,7 +25,6 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'leg_controller = mecant_leg_ctrl.node:main',
         ],
     },
 )

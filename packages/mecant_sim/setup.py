@@ -25,7 +25,6 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'mecant_sim = mecant_sim.node:main',
         ],
     },
 )

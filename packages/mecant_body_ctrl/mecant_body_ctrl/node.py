@@ -113,31 +113,40 @@ class BodyControllerNode(Node):
         self._last_joy = self.now()
 
     # --- services ------------------------------------------------------------
-    def _srv_mode(self, req, res):
+    @staticmethod
+    def _answer(res, action):
+        """Run ``action()`` (which returns the success message); a ValueError is the refusal."""
         try:
-            self.core.set_mode(MODES[req.mode] if req.mode < len(MODES) else f'#{req.mode}')
-            res.success, res.message = True, f'mode {self.core.mode}'
+            res.success, res.message = True, action()
         except ValueError as exc:
             res.success, res.message = False, str(exc)
         return res
+
+    @staticmethod
+    def _name(names, index, what):
+        if index >= len(names):
+            raise ValueError(f'unknown {what} #{index}; expected 0..{len(names) - 1} ({", ".join(names)})')
+        return names[index]
+
+    def _srv_mode(self, req, res):
+        def action():
+            self.core.set_mode(self._name(MODES, req.mode, 'mode'))
+            return f'mode {self.core.mode}'
+        return self._answer(res, action)
 
     def _srv_method(self, req, res):
-        try:
-            method = METHODS[req.method] if req.method < len(METHODS) else f'#{req.method}'
-            plane = PLANES[req.plane] if req.plane < len(PLANES) else f'#{req.plane}'
+        def action():
+            method = self._name(METHODS, req.method, 'distribution method')
+            plane = self._name(PLANES, req.plane, 'plane')
             self.core.set_method(method, plane)
-            res.success, res.message = True, f'{method}, plane {plane}'
-        except ValueError as exc:
-            res.success, res.message = False, str(exc)
-        return res
+            return f'{method}, plane {plane}'
+        return self._answer(res, action)
 
     def _srv_altitude(self, req, res):
-        try:
+        def action():
             self.core.set_altitude(req.altitude)
-            res.success, res.message = True, f'altitude reference {req.altitude:.3f} m'
-        except ValueError as exc:
-            res.success, res.message = False, str(exc)
-        return res
+            return f'altitude reference {req.altitude:.3f} m'
+        return self._answer(res, action)
 
     # --- the cycle ---------------------------------------------------------------
     def _tick(self) -> None:
@@ -198,6 +207,13 @@ class BodyControllerNode(Node):
             m.scale.x, m.scale.y, m.scale.z = 0.03, 0.06, 0.1
             m.color.r, m.color.g, m.color.a = 1.0, 0.4, 1.0
             markers.markers.append(m)
+        r = Marker(ns='resultant', id=0, type=Marker.ARROW, action=Marker.ADD)
+        r.header = w.header
+        a = out.achieved
+        r.points = [Point(), Point(x=float(a[0] / 5000), y=float(a[1] / 5000), z=float(a[2] / 5000))]
+        r.scale.x, r.scale.y, r.scale.z = 0.05, 0.1, 0.15
+        r.color.b, r.color.a = 1.0, 1.0
+        markers.markers.append(r)
         self.marker_pub.publish(markers)
 
     def _diagnose(self, t, level, message, out) -> None:
