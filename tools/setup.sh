@@ -59,10 +59,11 @@ want="$(cat "$msgs"/CMakeLists.txt "$msgs"/package.xml "$msgs"/msg/* "$msgs"/srv
 stamp="$repo/install/.mecant-msgs"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   echo "setup: colcon build mecant_msgs"
+  mkdir -p "$repo/build"
   (cd "$repo" && colcon --log-base build/log build --base-paths packages/mecant_msgs \
      --build-base build --install-base install \
      --cmake-args "-DPython3_EXECUTABLE=$venv/bin/python" -DBUILD_TESTING=OFF \
-     > build/colcon.log 2>&1) || { tail -40 "$repo/build/colcon.log" >&2; die "colcon build failed (full log: build/colcon.log)"; }
+     > "$repo/build/colcon.log" 2>&1) || { tail -40 "$repo/build/colcon.log" >&2; die "colcon build failed (full log: build/colcon.log)"; }
   echo "$want" > "$stamp"
   set +u; source "$repo/install/setup.bash"; set -u
 fi
