@@ -67,10 +67,10 @@ def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
     graph, body, io, got, feed = rig
     run(graph, feed, 0.3)
     run(graph, feed, 0.3, skip=(3,))
-    run(graph, feed, 0.15, skip=(3,), bad_id=5)       # leg 5's last good state goes stale
+    run(graph, feed, 0.15, skip=(3,), bad_id=6)       # leg 6's last good state goes stale
     got['cmd'].clear()
-    run(graph, feed, 0.2, skip=(3,), bad_id=5)
-    assert 3 not in got['cmd'] and 5 not in got['cmd']
+    run(graph, feed, 0.2, skip=(3,), bad_id=6)
+    assert 3 not in got['cmd'] and 6 not in got['cmd']
     total = sum(c.force.z for c in got['cmd'].values())
     assert total == pytest.approx(1223 * 9.81, rel=0.02)
     assert any('leg_id 9' in s.message for d in got['diag'] for s in d.status)

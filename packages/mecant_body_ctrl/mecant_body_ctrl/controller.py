@@ -207,7 +207,7 @@ class BodyController:
         def distribute(f, w):
             try:
                 return self._distribute(f, w, joints)
-            except InfeasibleDistribution as exc:
+            except (InfeasibleDistribution, ValueError) as exc:   # ValueError: e.g. collinear feet
                 failed.append(str(exc))
                 return None
 
@@ -224,8 +224,11 @@ class BodyController:
             stabilising_max=self.p['body_control.stabilising_max'])
         if scale < 1.0:
             msgs.append(f'operator share scaled to {scale:.2f}: ' + '; '.join(feas.messages))
-        if forces is None or not feas.feasible and self.method == 'qp':
+        # A leg cannot grip the ground: such a solution is never commanded (4.3). An actuator
+        # or friction excess is commanded with its flag raised (the leg servos saturate).
+        if forces is None or feas.upward_force:
             out = self._hold(t0, support, f_roll, f_pitch, msgs + ['infeasible distribution: holding last safe forces'])
+            feas.change_support_set = True
             out.feasibility = feas
             return out
         result = {i: forces[k] for k, i in enumerate(support)}

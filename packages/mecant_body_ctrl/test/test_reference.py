@@ -121,3 +121,15 @@ def test_controller_rejects_bad_inputs():
         bc.set_altitude(3.0)
     with pytest.raises(ValueError, match="unknown distribution method 'magic'"):
         bc.set_method('magic')
+
+
+def test_controller_holds_instead_of_commanding_upward_forces():
+    p = params.load()
+    bc = BodyController(p)
+    legs = nominal_legs(p)
+    first = bc.step(0.02, legs, 0.0, 0.0, [0, 0, 0], Operator())
+    for i in (1, 3, 5):                      # only the right-hand legs left: cg outside the support
+        legs[i].fault = 1
+    out = bc.step(0.05, legs, 0.0, 0.0, [0, 0, 0], Operator())
+    assert out.held and out.feasibility.change_support_set
+    assert all(np.allclose(out.forces[i], first.forces[i]) for i in out.forces)
