@@ -127,9 +127,9 @@ class BodyController:
             alt = R.RuleParams.from_list(self.p[f'body_control.rules_altitude_{key}'])
             att = R.RuleParams.from_list(self.p[f'body_control.rules_attitude_{key}'])
             self._rules[key] = [R.RuleController(alt, vertical=True), R.RuleController(att), R.RuleController(att)]
-        if self._n_rules != key and self._n_rules in self._rules:
-            for old, new in zip(self._rules[self._n_rules], self._rules[key]):
-                new.reset()
+        if self._n_rules != key and self._n_rules in self._rules:   # support size changed: start afresh
+            for rule in self._rules[key]:
+                rule.reset()
         self._n_rules = key
         return self._rules[key]
 
