@@ -25,6 +25,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'leg_controller = mecant_leg_ctrl.node:main',
         ],
     },
 )

@@ -34,42 +34,76 @@
       foot_radius: 0.10            # [m] spherical "shoe" (1.2.1). est.
       mass: 60.0                   # [kg] moving leg mass. est.: small against the body (4.1.1)
     hydraulics:
-      supply_pressure: 26.5e+6      # [Pa] external supply 265 bar (1.2)
-      # Effective areas; a-chamber pushes +s. Table 1 at 260 bar: Hor+ 16 000 N,
+      # Actuator model of 5.1.1 (mecant_sim.hydraulics). Index order of every
+      # 3-list: horizontal (radial) piston, vertical piston, rotary actuator.
+      supply_pressure: 26.5e+6      # [Pa] external supply 265 bar (1.2); pump compensator setting
+      max_pressure: 3.2e+7          # [Pa] chamber relief: hose/cylinder rating. est. (1.2: 295 bar engine supply + margin)
+      # Effective areas; the a-chamber pushes +s. Table 1 at 260 bar: Hor+ 16 000 N,
       # Hor- 10 800 N, Ver+ 22 800 N (carrying = rod side, 1.2.1), Rot 421 N m.
       area_a: [6.154e-4, 8.769e-4]     # [m^2] horizontal, vertical (= F/260 bar)
       area_b: [4.154e-4, 1.315e-3]     # [m^2] horizontal (Hor-); vertical piston side, est. rod ratio 1.5
       rot_displacement: 1.619e-5   # [m^3/rad] 421 N m / 260 bar, symmetric motor (1.2.1)
       bulk_modulus: 1.4e+9          # [Pa] mineral oil (Watton 1989)
       hose_volume: 4.0e-4          # [m^3] per chamber, hose + pipe. est.: 3 m of 13 mm hose
-      hose_compliance: 2.0e-12     # [m^3/Pa] dV_hose of Eq. 65-68. est.: hoses dominate oil compressibility (5)
-      valve_gain: 2.75e-8          # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: 300 mm/s unloaded vertical piston at 5 V (5.3.5)
+      hose_compliance: 3.3e-12     # [m^3/Pa] dV_hose of Eq. 65-68. Calibrated: Fig. 44 open-loop 20 -> 50 mV rise ~4 s (scripts/hydraulics_figures.py)
+      valve_gain: [0.8e-8, 2.2e-8, 1.2e-9]  # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: ~300 mm/s unloaded piston at 5 V (5.3.5); rotary ~1 rad/s
       valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
-      valve_overlap_leak: 0.05     # [-] blocked-port pressure gain: port swings 0 -> supply within 3 % of span (Fig. 35)
+      valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35)
       leakage: 0.0                 # [m^3/s/Pa] c_v of Eq. 69; zero as in the thesis's simulation (5.1.2)
       vapour_pressure: -0.95e+5     # [Pa] gauge; cavitation floor (Fig. 42)
-      coulomb_friction: [200.0, 250.0, 8.0]   # [N, N, N m] ~250 N stiction (Fig. 44)
-      viscous_friction: [2000.0, 2000.0, 50.0] # [N/(m/s), N/(m/s), N m/(rad/s)] Fig. 40-42 simulation (5.1.2)
-      stiction_velocity: 0.002     # [m/s] below this the piston sticks
+      coulomb_friction: [200.0, 200.0, 8.0]   # [N, N, N m] sliding friction F_co (Eq. 62). est. below stiction
+      stiction_friction: [250.0, 250.0, 10.0] # [N, N, N m] breakaway force: ~250 N (Fig. 44)
+      viscous_friction: [2000.0, 2000.0, 50.0] # [N/(m/s), N/(m/s), N m/(rad/s)] b_v: Fig. 40-42 simulation (5.1.2)
+      stiction_velocity: 0.001     # [m/s] below this a piston sticks (Karnopp model)
       piston_mass: [15.0, 15.0, 2.0]  # [kg, kg, kg m^2] moving piston + linkage reduced to the piston. est.
       leg_stiffness: [2.3e+6, 2.3e+6, 3.0e+4] # [N/m, N/m, N m/rad] k_leg of Fig. 38; Fig. 61: +2300 N -> ~10 mm piston travel (incl. pedestal)
-      pump_flow: 5.0e-4            # [m^3/s] 30 l/min. est.: body lift speed pump-limited (Figs. 9-10)
+      leg_damping: [3000.0, 3000.0, 40.0]     # [N/(m/s), ..., N m/(rad/s)] structural damping parallel to k_leg. est.
+      pump_flow: 1.0e-3            # [m^3/s] 60 l/min. est.: body lift speed pump-limited (Figs. 9-10)
+      pump_band: 1.0e+6            # [Pa] pressure-compensator band: full flow this far below the setting. est.
       accumulator_volume: 4.0e-3   # [m^3] gas volume at supply pressure. est.
       da_bits: 12                  # 12-bit DA converter, +-5 V: 2.44 mV steps (1.2.2)
       voltage_limit: 5.0           # [V] (1.2.2)
     leg_control:
       servo_period: 0.04           # [s] 40 ms servo interval (1.2.2)
       controller: "pi"             # pi | compliance | fuzzy | hybrid (5.3)
-      pi_p_gain: 2.0e-5            # [V/N] constant small P (5.3.2)
-      # I-gain table over |force reference| (Fig. 52, re-tuned on our model by scripts/tune_pi.py)
+      # Per-axis scale of force-domain parameters (gains, friction classes):
+      # horizontal, vertical, rotary; vertical = 1 (the thesis tuned the vertical actuator, 5.4.1).
+      axis_scale: [1.0, 1.0, 0.02]
+      pi_p_gain: 3.0e-4            # [V/N] constant small P (5.3.2)
+      # I-gain table over |force reference| (Fig. 52), written by scripts/tune_pi.py (Eq. 73)
       pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 23000.0]   # [N]
-      pi_table_gain: [3.0e-4, 2.5e-4, 1.8e-4, 1.4e-4, 1.0e-4, 0.8e-4]  # [V/(N s)]
+      pi_table_gain: [1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3]  # [V/(N s)]
       pi_reschedule: 0.10          # re-schedule the I-gain when the reference changes by more than 10 % (5.3.2)
       pi_integral_limit: 2.0       # [V] clamp of the integral term (5.3.2, Fig. 62-63)
+      compliance_p: 4.0e-6         # [m/N] 0.0040 mm/N (5.3.1, Fig. 48)
+      compliance_i: 2.0e-6         # [m/N per servo cycle] 0.0020 mm/N (5.3.1)
+      compliance_filter: 0.885     # weight of the previous correction (5.3.1, Fig. 49)
+      # Fuzzy controller (5.3.3): one value per force class small / medium / large
+      fuzzy_force_classes: [1100.0, 3600.0]      # [N] upper limits of small, medium (Table 3 classes)
+      fuzzy_error_gain: [1.0e-3, 5.0e-4, 3.0e-4] # [1/N] error -> membership argument
+      fuzzy_rate_gain: [1.0e-4, 5.0e-5, 3.0e-5]  # [s/N] rate -> membership argument
+      fuzzy_output_gain: [0.15, 0.2, 0.25]       # [V] relative output -> voltage increment
+      fuzzy_c: 0.5                 # C of Fig. 55: largest |relative output| in the zero class
+      fuzzy_w: 1.0                 # W of Fig. 55: relative width of the output area
+      hybrid_force_gain: 3.0e-4    # [V/N] K_f of Eq. 76
+      hybrid_position_gain: 20.0   # [V/m] K_p of Eq. 76
       friction_feedforward: true   # static + viscous friction feedforward (5.4)
       ff_duration: 0.36            # [s] duration of the static compensation (5.4.1)
+      # Table 3 (vertical actuator of the test leg): classes of the new |reference|,
+      # a change limit, and compensation [N] for (decrease, increase) of |F|,
+      # for small changes then large changes, row per class.
+      ff_force_classes: [260.0, 1100.0, 2100.0, 3600.0]   # [N]
+      ff_change_limit: 450.0       # [N]
+      ff_small_change: [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0]  # [N]
+      ff_large_change: [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]  # [N]
+      # Fig. 73 curve: Coulomb + viscous, 15 % below the identified friction (5.4.2)
+      ff_coulomb: [170.0, 170.0, 6.8]           # [N, N, N m]
+      ff_viscous: [1700.0, 1700.0, 42.0]        # [N/(m/s), N/(m/s), N m/(rad/s)]
+      ff_speed_threshold: 0.02     # [m/s] (rotary: rad/s) speeds below are "at rest" (static case)
+      speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
-      position_gain: 20.0          # [V/m] position loop for swing / placement. est.
+      position_gain: [100.0, 100.0, 30.0]  # [V/m, V/m, V/rad] position loop for swing / placement. est.
+      position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)

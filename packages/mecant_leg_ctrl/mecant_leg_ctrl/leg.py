@@ -1,0 +1,245 @@
+"""One leg's servo: modes, input checks, force and position loops (thesis 5.3-5.4, 6.2).
+
+:class:`LegController` is what the leg computer of 1.2.2 did every 40 ms:
+read potentiometers and chamber pressures, estimate the actuator forces
+(Eq. 72), turn the commanded foot force into actuator forces (J^T, Eq.
+12-16), add the friction feedforward (5.4) and run the force controller of
+5.3; or, in position mode, a rate-limited position loop. Bad or stale input
+never reaches the valves: the leg holds its position (or, without sensors,
+closes its valves) and says why. Pure numpy, no ROS.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import kinematics as K
+from .force_control import estimate_force, make_controller, make_feedforward
+
+__all__ = ['LegController', 'Reading', 'Command', 'Status', 'MODE_IDLE', 'MODE_SUPPORT', 'MODE_DECOMPOSED',
+           'MODE_POSITION', 'FAULT_NONE', 'FAULT_STALE_SENSORS', 'FAULT_STALE_COMMAND', 'FAULT_BAD_INPUT',
+           'FAULT_UNREACHABLE']
+
+# Same numbers as mecant_msgs LegCommand.MODE_* and LegState.FAULT_* (checked by the tests).
+MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION = 0, 1, 2, 3
+FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
+MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
+MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
+
+
+@dataclass(frozen=True)
+class Reading:
+    """LegSensors as numbers: stamp [s], arrays of 3 in actuator order."""
+
+    stamp: float
+    position: np.ndarray
+    velocity: np.ndarray
+    pa: np.ndarray
+    pb: np.ndarray
+    supply: float
+
+
+@dataclass(frozen=True)
+class Command:
+    """LegCommand as numbers: force and position in the body frame."""
+
+    stamp: float
+    leg_id: int
+    mode: int
+    force: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+
+@dataclass
+class Status:
+    """What LegState reports."""
+
+    mode: int = MODE_IDLE
+    foot_position: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    foot_force: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    actuator_force: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    joints: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))
+    contact: bool = False
+    saturated: np.ndarray = field(default_factory=lambda: np.zeros(3, bool))
+    end_of_stroke_near: bool = False
+    fault: int = FAULT_NONE
+    reason: str = ''
+
+
+def _bad(name: str, values) -> str | None:
+    values = np.atleast_1d(np.asarray(values, float))
+    return None if np.all(np.isfinite(values)) else f'{name} is not finite: {values.tolist()}'
+
+
+class LegController:
+    """The servo of leg ``leg_id`` (1..6); call :meth:`step` every servo interval."""
+
+    def __init__(self, p: dict, leg_id: int):
+        if leg_id not in range(1, 7):
+            raise ValueError(f'leg_id: {leg_id} is not a leg of MECANT I (1..6)')
+        self.leg_id = leg_id
+        i = 3 * (leg_id - 1)
+        self.hip = np.asarray(p['machine.hip_positions'][i:i + 3], float)
+        outward = np.asarray(p['machine.nominal_feet'][i:i + 3], float) - self.hip
+        self.centre = math.atan2(outward[1], outward[0])
+        self.geo = K.LegGeometry.from_params(p)
+        half = p['leg.alpha_half_range']
+        self.lo = np.array([self.geo.s_r_range[0], self.geo.s_v_range[0], self.centre - half])
+        self.hi = np.array([self.geo.s_r_range[1], self.geo.s_v_range[1], self.centre + half])
+        self.area_a = np.array([*p['hydraulics.area_a'], p['hydraulics.rot_displacement']])
+        self.area_b = np.array([*p['hydraulics.area_b'], p['hydraulics.rot_displacement']])
+        self.max_pressure = p['hydraulics.max_pressure']
+        self.limit = p['hydraulics.voltage_limit']
+        self.dt = p['leg_control.servo_period']
+        self.margin = p['leg.end_of_stroke_margin']
+        self.contact_force = p['leg_control.contact_force']
+        self.kx = np.asarray(p['leg_control.position_gain'], float)
+        self.speed = np.asarray(p['leg_control.position_speed'], float)
+        self.p = p
+        self.controller = make_controller(p['leg_control.controller'], p)
+        self.feedforward = make_feedforward(p)
+        self.use_feedforward = p['leg_control.friction_feedforward']
+        self.voltage = np.zeros(3)
+        self.mode = MODE_IDLE
+        self.hold: np.ndarray | None = None     # joints held in IDLE / faults
+        self.target: np.ndarray | None = None   # rate-limited position reference
+        self.nominal: np.ndarray | None = None  # x_ref of the compliance/hybrid controllers
+        self.contact = False
+
+    # -- configuration ------------------------------------------------------
+    def set_controller(self, kind: str):
+        """Switch force controller at run time, bumplessly."""
+        self.controller = make_controller(kind, self.p)
+        self.controller.reset(self.voltage)
+
+    # -- checks ---------------------------------------------------------------
+    def check_reading(self, r: Reading) -> str | None:
+        """Why a sensor reading is unusable (NaN or out of range), or None."""
+        for name, values in (('position', r.position), ('velocity', r.velocity), ('pressure_a', r.pa),
+                             ('pressure_b', r.pb), ('supply_pressure', r.supply)):
+            if (why := _bad(name, values)) is not None:
+                return why
+        tol = np.array([0.01, 0.01, 0.05])
+        out = (r.position < self.lo - tol) | (r.position > self.hi + tol)
+        if out.any():
+            k = int(np.argmax(out))
+            return f'position[{k}] = {r.position[k]:.3f} outside the stroke [{self.lo[k]:.3f}, {self.hi[k]:.3f}]'
+        for name, values in (('pressure_a', r.pa), ('pressure_b', r.pb), ('supply_pressure', [r.supply])):
+            values = np.asarray(values)
+            if np.any((values < -1.01e5) | (values > 1.2 * self.max_pressure)):
+                return f'{name} = {values.tolist()} Pa outside [-1.01e5, {1.2 * self.max_pressure:.3g}]'
+        if np.any(np.abs(r.velocity) > MAX_SPEED):
+            return f'velocity = {r.velocity.tolist()} beyond {MAX_SPEED} m/s'
+        return None
+
+    def check_command(self, c: Command) -> str | None:
+        """Why a command is unusable, or None."""
+        if c.leg_id != self.leg_id:
+            return f'leg_id: command for leg {c.leg_id} sent to leg {self.leg_id}'
+        if c.mode not in (MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION):
+            return f'mode: {c.mode} is not a LegCommand.MODE_*'
+        for name, values in (('force', c.force), ('position', c.position)):
+            if (why := _bad(name, values)) is not None:
+                return why
+        if np.linalg.norm(c.force) > MAX_FOOT_FORCE:
+            return f'force: |{c.force.tolist()}| N beyond {MAX_FOOT_FORCE:g} N'
+        return None
+
+    # -- servo ----------------------------------------------------------------
+    def _hold(self, joints) -> np.ndarray:
+        if self.hold is None:
+            self.hold = joints.copy()
+        return self.kx * (self.hold - joints)
+
+    def _position_loop(self, joints, goal) -> np.ndarray:
+        """Rate-limited reference (bumpless from the current position) and a P loop."""
+        if self.target is None:
+            self.target = joints.copy()
+        step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
+        self.target = self.target + step
+        return self.kx * (self.target - joints)
+
+    def _enter(self, mode: int, joints):
+        if mode == self.mode:
+            return
+        self.controller.reset(self.voltage)
+        self.feedforward.reset()
+        self.target, self.nominal = None, joints.copy()
+        if mode != MODE_IDLE:
+            self.hold = None
+        self.mode = mode
+
+    def step(self, now: float, reading: Reading | None, command: Command | None,
+             earlier: Reading | None = None) -> tuple[np.ndarray, Status]:
+        """One servo cycle at time ``now`` [s]: the valve voltages [V] and the status to report.
+
+        ``earlier`` is the sensor reading about 10 ms before ``reading``: the
+        force estimate averages the two (Eq. 72).
+        """
+        status = Status(mode=self.mode)
+        stale = 2.0 * self.dt + 1e-9
+        why = None if reading is None else self.check_reading(reading)
+        if reading is None or now - reading.stamp > stale or why is not None:
+            status.fault = FAULT_STALE_SENSORS if why is None else FAULT_BAD_INPUT
+            status.reason = why or ('no sensor data' if reading is None else
+                                    f'sensor data {now - reading.stamp:.3f} s old (limit {stale:.3f} s)')
+            self.voltage = np.zeros(3)   # nothing to close a loop on: valves to null
+            self.hold = None
+            return self.voltage.copy(), status
+        joints = np.asarray(reading.position, float)
+        prev = earlier if earlier is not None and self.check_reading(earlier) is None else reading
+        est = estimate_force(reading.pa, reading.pb, prev.pa, prev.pb, self.area_a, self.area_b)
+        self._report(status, joints, est)
+
+        why = None if command is None else self.check_command(command)
+        if command is None or now - command.stamp > stale or why is not None:
+            status.fault = FAULT_STALE_COMMAND if why is None else FAULT_BAD_INPUT
+            status.reason = why or ('no command' if command is None else
+                                    f'command {now - command.stamp:.3f} s old (limit {stale:.3f} s)')
+            self._enter(MODE_IDLE, joints)
+            return self._out(self._hold(joints), status)
+
+        goal = None
+        if command.mode in (MODE_DECOMPOSED, MODE_POSITION):
+            try:
+                goal = K.inverse(command.position - self.hip, self.geo)
+            except ValueError as exc:
+                status.fault, status.reason = FAULT_UNREACHABLE, str(exc)
+                self._enter(MODE_IDLE, joints)
+                return self._out(self._hold(joints), status)
+            goal[2] = self.centre + math.remainder(goal[2] - self.centre, 2 * math.pi)
+            goal = np.clip(goal, self.lo, self.hi)
+        self._enter(command.mode, joints)
+        status.mode = self.mode
+        if self.mode == MODE_IDLE:
+            return self._out(self._hold(joints), status)
+        if self.mode == MODE_POSITION:
+            return self._out(self._position_loop(joints, goal), status)
+        ref = K.actuator_forces(joints, command.force, self.geo)
+        if self.use_feedforward:
+            ref = self.feedforward.update(now, ref, reading.velocity)
+        u = self.controller.update(ref, est, joints, self.nominal, self.dt)
+        status.saturated |= self.controller.saturated
+        if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
+            pos = self._position_loop(joints, goal)
+            u = np.array([pos[0], u[1], pos[2]])
+        return self._out(u, status)
+
+    def _report(self, status: Status, joints, est):
+        status.joints = joints.copy()
+        status.actuator_force = est
+        status.foot_position = self.hip + K.forward(joints, self.geo)
+        status.foot_force = K.foot_force(joints, est, self.geo)
+        if est[1] > self.contact_force:
+            self.contact = True
+        elif est[1] < 0.5 * self.contact_force:
+            self.contact = False
+        status.contact = self.contact
+        status.end_of_stroke_near = bool(np.any(np.minimum(joints - self.lo, self.hi - joints) < self.margin))
+
+    def _out(self, u, status: Status):
+        self.voltage = np.clip(u, -self.limit, self.limit)
+        status.saturated = status.saturated | (np.abs(u) >= self.limit)
+        return self.voltage.copy(), status

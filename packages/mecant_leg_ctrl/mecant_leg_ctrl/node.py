@@ -1,0 +1,150 @@
+"""Leg controller node: ROS I/O around :class:`mecant_leg_ctrl.leg.LegController`.
+
+One node per leg (parameter ``leg_id``). Subscribes ``leg_N/sensors``
+(LegSensors, 100 Hz) and ``leg_N/command`` (LegCommand); every servo
+interval (40 ms, sim time under ``use_sim_time``) publishes
+``leg_N/valve_command`` (ValveCommand), ``leg_N/state`` (LegState) and a
+status on ``/diagnostics``. ``leg_control.controller`` and
+``leg_control.friction_feedforward`` may be changed at run time.
+
+``leg_controllers`` (the console script) runs all six in one process.
+"""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+
+from std_msgs.msg import Header
+
+from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
+
+from .leg import Command, LegController, Reading
+from .ros_params import declare_machine_parameters, validator
+
+PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.')
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+class LegControllerNode(Node):
+    """Thin node: messages, parameters and the servo timer only."""
+
+    def __init__(self, leg_id: int | None = None, **kwargs):
+        name = f'leg_{leg_id}_controller' if leg_id else 'leg_controller'
+        super().__init__(name, **kwargs)
+        self.leg_id = self.declare_parameter('leg_id', leg_id or 1, ParameterDescriptor(
+            description='which leg this node servos (1 front-left ... 6 rear-right)', read_only=True,
+            integer_range=[IntegerRange(from_value=1, to_value=6, step=1)])).value
+        p = declare_machine_parameters(self, PREFIXES)
+        self.core = LegController(p, self.leg_id)
+        self.add_on_set_parameters_callback(validator(PREFIXES))
+        self.add_on_set_parameters_callback(self._on_parameters)
+        self.readings: list[Reading] = []       # the latest two: now and ~10 ms earlier (Eq. 72)
+        self.command: Command | None = None
+        self.rejected: str | None = None
+        n = self.leg_id
+        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        self.create_subscription(LegSensors, f'leg_{n}/sensors', self._on_sensors, qos_profile_sensor_data)
+        self.create_subscription(LegCommand, f'leg_{n}/command', self._on_command, reliable)
+        self.valve_pub = self.create_publisher(ValveCommand, f'leg_{n}/valve_command', reliable)
+        self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
+        self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_timer(p['leg_control.servo_period'], self._tick)
+
+    def now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_parameters(self, changes):
+        for change in changes:
+            if change.name == 'leg_control.controller':
+                self.core.set_controller(change.value)
+            elif change.name == 'leg_control.friction_feedforward':
+                self.core.use_feedforward = bool(change.value)
+        return SetParametersResult(successful=True)
+
+    def _reject(self, why: str):
+        self.rejected = why
+        self.get_logger().warn(why, throttle_duration_sec=1.0)
+
+    def _on_sensors(self, m: LegSensors):
+        if m.leg_id != self.leg_id:
+            return self._reject(f'leg_id: sensors of leg {m.leg_id} on leg {self.leg_id}\'s topic')
+        r = Reading(_stamp(m), np.array(m.position), np.array(m.velocity), np.array(m.pressure_a),
+                    np.array(m.pressure_b), float(m.supply_pressure))
+        self.readings = [*self.readings[-1:], r]
+
+    def _on_command(self, m: LegCommand):
+        self.command = Command(_stamp(m), int(m.leg_id), int(m.mode), np.array([m.force.x, m.force.y, m.force.z]),
+                               np.array([m.position.x, m.position.y, m.position.z]))
+
+    def _tick(self):
+        now = self.now()
+        reading = self.readings[-1] if self.readings else None
+        earlier = self.readings[0] if len(self.readings) == 2 else None
+        voltage, st = self.core.step(now, reading, self.command, earlier)
+        stamp = self.get_clock().now().to_msg()
+        self.valve_pub.publish(ValveCommand(leg_id=self.leg_id, voltage=voltage.tolist(),
+                                            header=self._header(stamp, f'leg_{self.leg_id}')))
+        out = LegState(leg_id=self.leg_id, mode=st.mode, contact=st.contact, fault=st.fault,
+                       end_of_stroke_near=st.end_of_stroke_near, saturated=[bool(s) for s in st.saturated],
+                       actuator_force=np.nan_to_num(st.actuator_force).tolist(),
+                       joint_position=np.nan_to_num(st.joints).tolist(), header=self._header(stamp, 'base_link'))
+        out.foot_position.x, out.foot_position.y, out.foot_position.z = np.nan_to_num(st.foot_position).tolist()
+        out.foot_force.x, out.foot_force.y, out.foot_force.z = np.nan_to_num(st.foot_force).tolist()
+        self.state_pub.publish(out)
+        if st.reason:
+            self.get_logger().warn(st.reason, throttle_duration_sec=1.0)
+        self._diagnose(stamp, st)
+
+    @staticmethod
+    def _header(stamp, frame):
+        return Header(stamp=stamp, frame_id=frame)
+
+    def _diagnose(self, stamp, st):
+        level = DiagnosticStatus.OK if not st.fault else DiagnosticStatus.ERROR
+        message = st.reason or 'ok'
+        if self.rejected:
+            level, message = max(level, DiagnosticStatus.WARN), f'{message}; rejected: {self.rejected}'
+            self.rejected = None
+        status = DiagnosticStatus(level=level, name=f'mecant/leg_{self.leg_id}', message=message,
+                                  hardware_id='mecant1', values=[
+                                      KeyValue(key='mode', value=str(st.mode)),
+                                      KeyValue(key='fault', value=str(st.fault)),
+                                      KeyValue(key='contact', value=str(st.contact))])
+        arr = DiagnosticArray(status=[status])
+        arr.header.stamp = stamp
+        self.diag_pub.publish(arr)
+
+
+def main(args=None) -> None:
+    """Run one leg (``--ros-args -p leg_id:=N``) or, with ``--all``, all six in one process."""
+    argv = sys.argv if args is None else args
+    all_legs = '--all' in argv
+    rclpy.init(args=[a for a in argv if a != '--all'])
+    from rclpy.experimental import EventsExecutor
+    executor = EventsExecutor()
+    nodes = []
+    try:
+        nodes = [LegControllerNode(i) for i in range(1, 7)] if all_legs else [LegControllerNode()]
+        for n in nodes:
+            executor.add_node(n)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for n in nodes:
+            n.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()

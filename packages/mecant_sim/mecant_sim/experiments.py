@@ -1,0 +1,225 @@
+"""The thesis's actuator experiments on the bench (Figs. 40-42, 44, 60-65, 67-68).
+
+Each function runs one experiment and returns its recorded arrays plus the
+figures the thesis reports; ``scripts/hydraulics_figures.py`` prints and
+plots them, the tests check them, ``scripts/tune_pi.py`` optimises on them.
+Pure numpy.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from mecant_leg_ctrl.force_control import estimate_force, make_controller, make_feedforward, performance_index
+
+from .bench import ActuatorBench, Load, ground_load, lifted_body_load
+from .hydraulics import ActuatorParams, chamber_rates
+
+__all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
+           'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'FIG67_SEQUENCE']
+
+VERTICAL = 1
+
+
+def _areas(a: ActuatorParams):
+    return a.area_a[0], a.area_b[0]
+
+
+def force_loop(p: dict, reference: Callable[[float], float], kind: str | None = None, feedforward=None,
+               axis: int = VERTICAL, x_ref: float | None = None, record: list | None = None):
+    """A bench controller: Eq. 72 estimate -> (feedforward) -> force controller.
+
+    ``record`` (if given) collects (t, reference, compensated reference, estimate).
+    """
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    area_a, area_b = _areas(a)
+    ctrl = make_controller(kind or p['leg_control.controller'], p, axes=(axis,))
+    ff = make_feedforward(p, axes=(axis,)) if feedforward else None
+    dt = p['leg_control.servo_period']
+
+    def step(t, now, prev):
+        est = estimate_force(now.pa, now.pb, prev.pa, prev.pb, area_a, area_b)
+        ref = reference(t)
+        comp = ff.update(t, [ref], [now.v])[0] if ff else ref
+        if record is not None:
+            record.append((t, ref, comp, est))
+        return float(ctrl.update([comp], [est], [now.x], [now.x if x_ref is None else x_ref], dt)[0])
+
+    step.controller = ctrl
+    return step
+
+
+def _bench(p, load, x0, force0, axis=VERTICAL, **kw):
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    return ActuatorBench(a, load, x0=x0, force0=force0, servo=p['leg_control.servo_period'], **kw)
+
+
+def _record(rec):
+    t, ref, comp, est = (np.array(c) for c in zip(*rec))
+    return {'servo_t': t, 'servo_ref': ref, 'servo_comp': comp, 'servo_est': est}
+
+
+def fig40_lift(p: dict, duration: float = 2.0, dt: float = 0.002) -> dict:
+    """Figs. 40-42: a vertical actuator lifts the body with 600 N extra (ref 3 347 N).
+
+    Piston from 60 mm; the carried mass grows linearly from its normal share
+    (2 747 N) to double between 63 and 76 mm; 2 ms model step, 40 ms servo,
+    PI with constant gains, viscous friction 2 000 N/(m/s), no leakage.
+    """
+    weight, ref = 2747.0, 3347.0
+    pp = dict(p)
+    pp['leg_control.pi_table_gain'] = [pp['leg_control.pi_table_gain'][2]] * len(pp['leg_control.pi_table_gain'])
+    rec = []
+    bench = _bench(pp, lifted_body_load(0.06, weight, 0.063, 0.076), 0.06, weight - 400.0, dt=dt)
+    out = bench.run(force_loop(pp, lambda t: ref, 'pi', record=rec), duration)
+    out.update(_record(rec), reference=ref)
+    # equilibrium: the force reference is met where the opposing force equals it (5.1.2)
+    out['final_force'] = float(np.mean(out['true'][-100:]))
+    out['final_position'] = float(out['x'][-1])
+    out['cavitation_time'] = float(np.sum(out['pb'] <= pp['hydraulics.vapour_pressure'] + 1e3) * dt)
+    out['min_pb'] = float(out['pb'].min())
+    # flow reversal: a chamber above the supply pushes oil back into it (Eq. 65-68 with dp < 0)
+    out['reversal_time'] = float(np.sum((out['pa'] > out['ps']) | (out['pb'] > out['ps'])) * dt)
+    return out
+
+
+def fig44_open_loop(p: dict, before: float = 0.02, after: float = 0.05, duration: float = 20.0) -> dict:
+    """Fig. 44: valve voltage stepped 20 -> 50 mV with the foot on the ground; ~4 s first-order rise."""
+    settle = 15.0
+    bench = _bench(p, Load(x0=0.1), 0.1, 1000.0)
+    out = bench.run(lambda t, n, pv: before if t < settle else after, settle + duration)
+    t, f = out['t'], out['true']
+    i0 = np.searchsorted(t, settle)
+    f0, f1 = f[i0 - 1], f[-1]
+    frac = (f[i0:] - f0) / (f1 - f0)
+    out['tau'] = float(t[i0 + int(np.argmax(frac >= 1 - np.exp(-1)))] - settle)
+    out['step_from'], out['step_to'] = float(f0), float(f1)
+    return out
+
+
+def step_metrics(t, value, ref_from, ref_to, t_step, band=0.05) -> dict:
+    """Rise time to within ``band`` (and staying), overshoot, RMS error, oscillation (std in the tail)."""
+    t, value = np.asarray(t), np.asarray(value)
+    after = t >= t_step
+    span = ref_to - ref_from
+    err = value[after] - ref_to
+    outside = np.abs(err) > band * abs(ref_to)
+    settle = t[after][np.nonzero(outside)[0][-1] + 1] - t_step if outside.any() and not outside[-1] else (
+        0.0 if not outside.any() else np.inf)
+    tail = value[after][t[after] > t_step + 0.6 * (t[-1] - t_step)]
+    return {'settle': float(settle),
+            'overshoot': float(max(0.0, np.max((value[after] - ref_to) * np.sign(span))) / abs(span)),
+            'rms': float(np.sqrt(np.mean(err ** 2))),
+            'oscillation': float(np.std(tail))}
+
+
+def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_to: float = 6000.0,
+               t_step: float = 1.0, duration: float = 2.5, feedforward: bool | None = None,
+               pressure_noise: float = 0.0, seed: int = 0) -> dict:
+    """Fig. 65: a vertical actuator of the standing machine stepped 1 000 -> 6 000 N.
+
+    The foot is on the ground under the heavy body: a fixed support behind the
+    leg spring. Returns settle times (within 5 %) of the estimate and of the
+    true (ankle) force, and the overshoot.
+    """
+    ff = p['leg_control.friction_feedforward'] if feedforward is None else feedforward
+    rec = []
+    bench = _bench(p, Load(x0=0.1), 0.1 + ref_from / p['hydraulics.leg_stiffness'][1], ref_from,
+                   pressure_noise=pressure_noise, seed=seed)
+    ref = lambda t: ref_from if t < t_step else ref_to  # noqa: E731
+    out = bench.run(force_loop(p, ref, kind, ff, record=rec), duration)
+    out.update(_record(rec))
+    out['estimate'] = step_metrics(out['servo_t'], out['servo_est'], ref_from, ref_to, t_step)
+    out['truth'] = step_metrics(out['t'], out['true'], ref_from, ref_to, t_step)
+    return out
+
+
+# Figs. 67-68: a repeatable reference sequence (time [s], reference [N]) of
+# large and small changes in the test leg's range.
+FIG67_SEQUENCE = ((0.0, 1000.0), (2.0, 2000.0), (4.0, 2400.0), (6.0, 2000.0), (8.0, 700.0), (10.0, 1900.0),
+                  (12.0, 1500.0), (14.0, 3000.0), (16.0, 2600.0), (18.0, 1000.0))
+
+
+def fig67_sequence(p: dict, feedforward: bool, kind: str = 'pi', sequence=FIG67_SEQUENCE,
+                   duration: float = 20.0) -> dict:
+    """Figs. 67-68: the same reference sequence with and without friction feedforward.
+
+    The leg is locked to its pedestal (fixed support, 5.4.1). Returns the mean
+    absolute error of the true force (the thesis's 237.7 vs 189.1).
+    """
+    times = np.array([s[0] for s in sequence])
+    values = np.array([s[1] for s in sequence])
+    ref = lambda t: float(values[np.searchsorted(times, t, side='right') - 1])  # noqa: E731
+    rec = []
+    x0 = 0.1 + values[0] / p['hydraulics.leg_stiffness'][1]
+    bench = _bench(p, Load(x0=0.1), x0, values[0])
+    out = bench.run(force_loop(p, ref, kind, feedforward, record=rec), duration)
+    out.update(_record(rec))
+    out['ref'] = np.array([ref(t) for t in out['t']])
+    out['mae'] = float(np.mean(np.abs(out['true'] - out['ref'])))
+    return out
+
+
+def leg_in_air(p: dict, ref: float = 3300.0, gap: float = 0.03, duration: float = 3.0) -> dict:
+    """Figs. 60-63: force control started with the foot in the air ``gap`` [piston m] above ground.
+
+    The leg (its weight pulling down, +x) moves towards the ground at up to
+    the valve's speed, the integral clamped; after contact the force settles.
+    """
+    k_v = abs(p['leg.k_v'])
+    mass = p['leg.mass'] * k_v ** 2                    # foot-side mass in piston units
+    load = ground_load(0.05, mass, p['leg.mass'] * p['machine.gravity'] / k_v, 0.05 + gap, 2.0e7, 4.0e4)
+    rec = []
+    bench = _bench(p, load, 0.05, 0.0)
+    step = force_loop(p, lambda t: ref, 'pi', record=rec)
+    out = bench.run(step, duration)
+    out.update(_record(rec))
+    contact = np.nonzero(out['x_load'] > 0.05 + gap)[0]
+    out['contact_time'] = float(out['t'][contact[0]]) if contact.size else np.inf
+    out['max_speed'] = float(out['v'].max())
+    out['final_true'] = float(np.mean(out['true'][-50:]))
+    return out
+
+
+def compare_controllers(p: dict, steps=((1000.0, 3000.0), (3000.0, 1000.0), (2000.0, 6000.0)),
+                        kinds=('pi', 'compliance', 'fuzzy', 'hybrid')) -> dict:
+    """The four controllers of 5.3 on the same steps (5.3.5): mean metrics of the true force."""
+    table = {}
+    for kind in kinds:
+        rows = [fig65_step(p, kind, a, b, feedforward=False)['truth'] for a, b in steps]
+        table[kind] = {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
+        est = [fig65_step(p, kind, a, b, feedforward=False) for a, b in steps]
+        table[kind]['index'] = float(np.mean([performance_index(e['servo_est'] - e['servo_ref']) for e in est]))
+    return table
+
+
+def unloaded_speed(p: dict, axis: int, voltage: float = 5.0) -> float:
+    """Piston speed at full opening with no load (5.3.5: ~300 mm/s vertical)."""
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    start = a.lo[0] + 0.001
+    bench = ActuatorBench(a, Load(x0=start, mass=5.0 if axis == 2 else 50.0), x0=start, force0=0.0)
+    out = bench.run(lambda t, n, pv: voltage, 0.6)
+    span = a.hi[0] - a.lo[0]
+    moving = (out['x'] > start + 0.1 * span) & (out['x'] < start + 0.6 * span)
+    return float(np.ptp(out['x'][moving]) / (np.sum(moving) * bench.dt)) if moving.any() else 0.0
+
+
+def blocked_port_swing(p: dict, axis: int = VERTICAL) -> float:
+    """Voltage span over which a blocked a-port goes from 5 % to 95 % of supply (Fig. 35) [V].
+
+    A blocked port settles where the valve's net flow into it is zero; found
+    by bisection on the model's own chamber equations.
+    """
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    volts = np.linspace(-0.5, 0.5, 401)
+    frac = []
+    for volt in volts:
+        u = np.sign(volt) * max(abs(volt) - a.deadzone, 0.0)
+        lo, hi = 0.0, a.supply
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if chamber_rates(a, 0, u, mid, mid, a.supply)[0] > 0 else (lo, mid)
+        frac.append(0.5 * (lo + hi) / a.supply)
+    frac = np.array(frac)
+    return float(volts[np.argmax(frac >= 0.95)] - volts[np.argmax(frac >= 0.05)])
