@@ -34,8 +34,8 @@ from mecant_leg_ctrl import params as P
 from mecant_leg_ctrl.force_control import performance_index
 from mecant_sim import experiments as E
 
-GAINS = np.geomspace(3e-5, 3e-3, 13)           # [V/(N s)] I-gain grid
-COMPENSATIONS = np.arange(-600.0, 601.0, 100.0)  # [N] Table 3 grid
+GAINS = np.geomspace(3e-5, 3e-3, 25)           # [V/(N s)] I-gain grid
+COMPENSATIONS = np.arange(-600.0, 601.0, 25.0)  # [N] Table 3 grid
 THESIS_SMALL = [-190, 250, -120, 220, 25, 400, 100, 450]
 THESIS_LARGE = [-80, -570, 420, -540, 370, 25, 375, 550]
 
@@ -83,13 +83,16 @@ def tune_table3(p: dict) -> tuple[list[float], list[float]]:
 def write_yaml(path: pathlib.Path, values: dict[str, list[float]]):
     text = path.read_text()
     for key, vals in values.items():
-        text, n = re.subn(rf'(\n\s*{key}: )\[[^\]]*\]', lambda m: m.group(1) + _sci(vals, key), text)
+        pattern = rf'(\n\s*{key}: )\[[^\]]*\]' if isinstance(vals, list) else rf'(\n\s*{key}: )\S+'
+        text, n = re.subn(pattern, lambda m: m.group(1) + _sci(vals, key), text)
         if n != 1:
             sys.exit(f'{key}: not found exactly once in {path}')
     path.write_text(text)
 
 
 def _sci(vals, key):
+    if not isinstance(vals, list):
+        return f'{vals:.2e}'.replace('e-0', 'e-')
     if key == 'pi_table_gain':  # PyYAML needs a dot and a signed exponent: 1.0e-4
         return '[' + ', '.join(f'{v:.2e}'.replace('e-0', 'e-') for v in vals) + ']'
     return '[' + ', '.join(f'{v:.1f}' for v in vals) + ']'
@@ -99,8 +102,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--dry-run', action='store_true', help='print, do not write the YAML')
     ap.add_argument('--params', type=pathlib.Path, default=P.default_path())
+    ap.add_argument('--p-gain', type=float, help='constant P gain [V/N] to tune the table for (and write)')
     args = ap.parse_args()
     p = P.load(args.params)
+    if args.p_gain is not None:
+        p['leg_control.pi_p_gain'] = args.p_gain
     t0 = time.perf_counter()
     gains = []
     print('I-gain table (Eq. 73, k = 0.01):')
@@ -118,7 +124,10 @@ def main():
               f'   change > limit {l[0]:6.0f} / {l[1]:6.0f}   (thesis {tl[0]:5.0f} / {tl[1]:5.0f})')
     print(f'tuned in {time.perf_counter() - t0:.0f} s')
     if not args.dry_run:
-        write_yaml(args.params, {'pi_table_gain': gains, 'ff_small_change': small, 'ff_large_change': large})
+        values = {'pi_table_gain': gains, 'ff_small_change': small, 'ff_large_change': large}
+        if args.p_gain is not None:
+            values['pi_p_gain'] = args.p_gain
+        write_yaml(args.params, values)
         P.load(args.params)  # still valid
         print(f'wrote {args.params}')
 

@@ -45,7 +45,7 @@
       rot_displacement: 1.619e-5   # [m^3/rad] 421 N m / 260 bar, symmetric motor (1.2.1)
       bulk_modulus: 1.4e+9          # [Pa] mineral oil (Watton 1989)
       hose_volume: 4.0e-4          # [m^3] per chamber, hose + pipe. est.: 3 m of 13 mm hose
-      hose_compliance: 3.3e-12     # [m^3/Pa] dV_hose of Eq. 65-68. Calibrated: Fig. 44 open-loop 20 -> 50 mV rise ~4 s (scripts/hydraulics_figures.py)
+      hose_compliance: 2.0e-12     # [m^3/Pa] dV_hose of Eq. 65-68. Calibrated between Fig. 44 (open-loop 20 -> 50 mV: ~4 s, ours 2.8 s) and Fig. 65 (100 ms): docs/HYDRAULICS.md
       valve_gain: [0.8e-8, 2.2e-8, 1.2e-9]  # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: ~300 mm/s unloaded piston at 5 V (5.3.5); rotary ~1 rad/s
       valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
       valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35)
@@ -56,7 +56,7 @@
       viscous_friction: [2000.0, 2000.0, 50.0] # [N/(m/s), N/(m/s), N m/(rad/s)] b_v: Fig. 40-42 simulation (5.1.2)
       stiction_velocity: 0.001     # [m/s] below this a piston sticks (Karnopp model)
       piston_mass: [15.0, 15.0, 2.0]  # [kg, kg, kg m^2] moving piston + linkage reduced to the piston. est.
-      leg_stiffness: [2.3e+6, 2.3e+6, 3.0e+4] # [N/m, N/m, N m/rad] k_leg of Fig. 38; Fig. 61: +2300 N -> ~10 mm piston travel (incl. pedestal)
+      leg_stiffness: [2.3e+6, 2.3e+6, 3.0e+4] # [N/m, N/m, N m/rad] k_leg of Fig. 38 in piston units. est.: Fig. 61 gives 2.3e5 for leg + lifted pedestal + controller; the leg alone is taken 10x stiffer
       leg_damping: [3000.0, 3000.0, 40.0]     # [N/(m/s), ..., N m/(rad/s)] structural damping parallel to k_leg. est.
       pump_flow: 1.0e-3            # [m^3/s] 60 l/min. est.: body lift speed pump-limited (Figs. 9-10)
       pump_band: 1.0e+6            # [Pa] pressure-compensator band: full flow this far below the setting. est.
@@ -69,10 +69,10 @@
       # Per-axis scale of force-domain parameters (gains, friction classes):
       # horizontal, vertical, rotary; vertical = 1 (the thesis tuned the vertical actuator, 5.4.1).
       axis_scale: [1.0, 1.0, 0.02]
-      pi_p_gain: 3.0e-4            # [V/N] constant small P (5.3.2)
+      pi_p_gain: 3.80e-4            # [V/N] constant small P (5.3.2)
       # I-gain table over |force reference| (Fig. 52), written by scripts/tune_pi.py (Eq. 73)
-      pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 23000.0]   # [N]
-      pi_table_gain: [1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3, 1.0e-3]  # [V/(N s)]
+      pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 20000.0]   # [N]
+      pi_table_gain: [9.49e-4, 1.39e-3, 9.49e-4, 4.40e-4, 1.69e-4, 9.49e-5]  # [V/(N s)]
       pi_reschedule: 0.10          # re-schedule the I-gain when the reference changes by more than 10 % (5.3.2)
       pi_integral_limit: 2.0       # [V] clamp of the integral term (5.3.2, Fig. 62-63)
       compliance_p: 4.0e-6         # [m/N] 0.0040 mm/N (5.3.1, Fig. 48)
@@ -94,8 +94,8 @@
       # for small changes then large changes, row per class.
       ff_force_classes: [260.0, 1100.0, 2100.0, 3600.0]   # [N]
       ff_change_limit: 450.0       # [N]
-      ff_small_change: [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0]  # [N]
-      ff_large_change: [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]  # [N]
+      ff_small_change: [-50.0, 25.0, -50.0, -50.0, -50.0, -50.0, -50.0, -25.0]  # [N]
+      ff_large_change: [125.0, -600.0, 200.0, -125.0, 175.0, -75.0, 175.0, -50.0]  # [N]
       # Fig. 73 curve: Coulomb + viscous, 15 % below the identified friction (5.4.2)
       ff_coulomb: [170.0, 170.0, 6.8]           # [N, N, N m]
       ff_viscous: [1700.0, 1700.0, 42.0]        # [N/(m/s), N/(m/s), N m/(rad/s)]

@@ -212,7 +212,6 @@ class LegController:
             goal[2] = self.centre + math.remainder(goal[2] - self.centre, 2 * math.pi)
             goal = np.clip(goal, self.lo, self.hi)
         self._enter(command.mode, joints)
-        status.mode = self.mode
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
         if self.mode == MODE_POSITION:
@@ -240,6 +239,7 @@ class LegController:
         status.end_of_stroke_near = bool(np.any(np.minimum(joints - self.lo, self.hi - joints) < self.margin))
 
     def _out(self, u, status: Status):
+        status.mode = self.mode
         self.voltage = np.clip(u, -self.limit, self.limit)
         status.saturated = status.saturated | (np.abs(u) >= self.limit)
         return self.voltage.copy(), status

@@ -46,8 +46,8 @@ class LegControllerNode(Node):
             integer_range=[IntegerRange(from_value=1, to_value=6, step=1)])).value
         p = declare_machine_parameters(self, PREFIXES)
         self.core = LegController(p, self.leg_id)
-        self.add_on_set_parameters_callback(validator(PREFIXES))
         self.add_on_set_parameters_callback(self._on_parameters)
+        self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.readings: list[Reading] = []       # the latest two: now and ~10 ms earlier (Eq. 72)
         self.command: Command | None = None
         self.rejected: str | None = None
@@ -66,7 +66,10 @@ class LegControllerNode(Node):
     def _on_parameters(self, changes):
         for change in changes:
             if change.name == 'leg_control.controller':
-                self.core.set_controller(change.value)
+                try:
+                    self.core.set_controller(change.value)
+                except ValueError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
             elif change.name == 'leg_control.friction_feedforward':
                 self.core.use_feedforward = bool(change.value)
         return SetParametersResult(successful=True)

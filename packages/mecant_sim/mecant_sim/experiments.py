@@ -60,27 +60,37 @@ def _record(rec):
     return {'servo_t': t, 'servo_ref': ref, 'servo_comp': comp, 'servo_est': est}
 
 
-def fig40_lift(p: dict, duration: float = 2.0, dt: float = 0.002) -> dict:
+def fig40_lift(p: dict, duration: float = 2.0, dt: float = 0.002, p_gain: float = 5e-5,
+               i_gain: float = 4e-3) -> dict:
     """Figs. 40-42: a vertical actuator lifts the body with 600 N extra (ref 3 347 N).
 
-    Piston from 60 mm; the carried mass grows linearly from its normal share
-    (2 747 N) to double between 63 and 76 mm; 2 ms model step, 40 ms servo,
-    PI with constant gains, viscous friction 2 000 N/(m/s), no leakage.
+    As in 5.1.2: piston from 60 mm; the carried mass grows linearly from its
+    normal share (2 747 N) to double between 63 and 76 mm; 2 ms model step,
+    40 ms servo, a PI with *constant* gains (``p_gain``, ``i_gain``: small P,
+    a strong I, as the thesis's simulation), viscous friction 2 000 N/(m/s),
+    no leakage; the carrying pressure starts too low (800 N short) with the
+    larger chamber near tank pressure.
     """
     weight, ref = 2747.0, 3347.0
-    pp = dict(p)
-    pp['leg_control.pi_table_gain'] = [pp['leg_control.pi_table_gain'][2]] * len(pp['leg_control.pi_table_gain'])
+    pp = dict(p, **{'leg_control.pi_p_gain': p_gain,
+                    'leg_control.pi_table_gain': [i_gain] * len(p['leg_control.pi_table_force']),
+                    'hydraulics.viscous_friction': [2000.0, 2000.0, p['hydraulics.viscous_friction'][2]],
+                    'hydraulics.leakage': 0.0})
     rec = []
-    bench = _bench(pp, lifted_body_load(0.06, weight, 0.063, 0.076), 0.06, weight - 400.0, dt=dt)
+    bench = _bench(pp, lifted_body_load(0.06, weight, 0.063, 0.076), 0.06, weight - 800.0, dt=dt, pb0=2e5)
     out = bench.run(force_loop(pp, lambda t: ref, 'pi', record=rec), duration)
     out.update(_record(rec), reference=ref)
-    # equilibrium: the force reference is met where the opposing force equals it (5.1.2)
-    out['final_force'] = float(np.mean(out['true'][-100:]))
+    # the reference is met where the opposing force equals it (5.1.2)
+    out['final_estimate'] = float(np.mean(out['servo_est'][-5:]))
     out['final_position'] = float(out['x'][-1])
-    out['cavitation_time'] = float(np.sum(out['pb'] <= pp['hydraulics.vapour_pressure'] + 1e3) * dt)
-    out['min_pb'] = float(out['pb'].min())
-    # flow reversal: a chamber above the supply pushes oil back into it (Eq. 65-68 with dp < 0)
-    out['reversal_time'] = float(np.sum((out['pa'] > out['ps']) | (out['pb'] > out['ps'])) * dt)
+    out['equilibrium_position'] = 0.063 + (0.076 - 0.063) * (ref - weight) / weight
+    out['peak_estimate'] = float(out['servo_est'].max())
+    vapour = pp['hydraulics.vapour_pressure']
+    out['cavitation_time'] = float(np.sum(np.minimum(out['pa'], out['pb']) <= vapour + 1e3) * dt)
+    out['min_pressure'] = float(min(out['pa'].min(), out['pb'].min()))
+    # flow reversal: the valve voltage changes sign beyond the underlap (oil flows the other way)
+    u = out['u'][np.abs(out['u']) > pp['hydraulics.valve_underlap']]
+    out['flow_reversals'] = int(np.sum(np.diff(np.sign(u)) != 0))
     return out
 
 
@@ -99,16 +109,23 @@ def fig44_open_loop(p: dict, before: float = 0.02, after: float = 0.05, duration
 
 
 def step_metrics(t, value, ref_from, ref_to, t_step, band=0.05) -> dict:
-    """Rise time to within ``band`` (and staying), overshoot, RMS error, oscillation (std in the tail)."""
+    """Step response figures after ``t_step``.
+
+    reach: first time within ``band`` of the new reference (the thesis's
+    "reaches the reference value in 100 ms", Fig. 65); settle: time after
+    which it stays within; overshoot relative to the step; RMS error;
+    oscillation: standard deviation over the last 40 %.
+    """
     t, value = np.asarray(t), np.asarray(value)
     after = t >= t_step
     span = ref_to - ref_from
     err = value[after] - ref_to
     outside = np.abs(err) > band * abs(ref_to)
+    reach = float(t[after][np.argmin(outside)] - t_step) if not outside.all() else np.inf
     settle = t[after][np.nonzero(outside)[0][-1] + 1] - t_step if outside.any() and not outside[-1] else (
         0.0 if not outside.any() else np.inf)
     tail = value[after][t[after] > t_step + 0.6 * (t[-1] - t_step)]
-    return {'settle': float(settle),
+    return {'reach': reach, 'settle': float(settle),
             'overshoot': float(max(0.0, np.max((value[after] - ref_to) * np.sign(span))) / abs(span)),
             'rms': float(np.sqrt(np.mean(err ** 2))),
             'oscillation': float(np.std(tail))}
@@ -125,10 +142,10 @@ def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_t
     """
     ff = p['leg_control.friction_feedforward'] if feedforward is None else feedforward
     rec = []
-    bench = _bench(p, Load(x0=0.1), 0.1 + ref_from / p['hydraulics.leg_stiffness'][1], ref_from,
-                   pressure_noise=pressure_noise, seed=seed)
+    x0 = 0.1 + ref_from / p['hydraulics.leg_stiffness'][1]
+    bench = _bench(p, Load(x0=0.1), x0, ref_from, pressure_noise=pressure_noise, seed=seed)
     ref = lambda t: ref_from if t < t_step else ref_to  # noqa: E731
-    out = bench.run(force_loop(p, ref, kind, ff, record=rec), duration)
+    out = bench.run(force_loop(p, ref, kind, ff, x_ref=x0, record=rec), duration)   # x_ref: nominal position
     out.update(_record(rec))
     out['estimate'] = step_metrics(out['servo_t'], out['servo_est'], ref_from, ref_to, t_step)
     out['truth'] = step_metrics(out['t'], out['true'], ref_from, ref_to, t_step)

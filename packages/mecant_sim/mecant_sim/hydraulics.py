@@ -224,7 +224,7 @@ _SHARED = ('underlap', 'leakage', 'bulk', 'hose_volume', 'hose_compliance', 'vap
 def _njit(fn):
     try:
         import numba
-    except ImportError:  # pragma: no cover - plain Python: same results, ~100x slower
+    except ImportError:  # pragma: no cover - plain Python: same results, ~10x slower
         return fn
     return numba.njit(cache=True, fastmath=False)(fn)
 

@@ -1,0 +1,141 @@
+"""The leg servo: modes, bumpless transfer, contact, end of stroke, every bad-input case."""
+import numpy as np
+import pytest
+
+from mecant_leg_ctrl import kinematics as K
+from mecant_leg_ctrl import leg as L
+from mecant_leg_ctrl import params
+
+P = params.load()
+DT = P['leg_control.servo_period']
+
+
+def reading(t, joints=(0.15, 0.1, np.pi / 2), force=(0.0, 2000.0, 0.0), velocity=(0, 0, 0)):
+    """Sensors of leg 1 holding actuator ``force`` (b-chambers at 5 MPa)."""
+    area_a = np.array([*P['hydraulics.area_a'], P['hydraulics.rot_displacement']])
+    area_b = np.array([*P['hydraulics.area_b'], P['hydraulics.rot_displacement']])
+    pb = np.full(3, 5e6)
+    pa = (np.asarray(force) + pb * area_b) / area_a
+    return L.Reading(t, np.array(joints, float), np.array(velocity, float), pa, pb, 26.5e6)
+
+
+def support(t, force=(0.0, 0.0, 2000.0), leg_id=1):
+    return L.Command(t, leg_id, L.MODE_SUPPORT, np.array(force, float))
+
+
+@pytest.fixture
+def leg():
+    return L.LegController(P, 1)
+
+
+def test_mode_and_fault_numbers_match_the_messages():
+    from mecant_msgs.msg import LegCommand, LegState
+    assert (L.MODE_IDLE, L.MODE_SUPPORT, L.MODE_DECOMPOSED, L.MODE_POSITION) == (
+        LegCommand.MODE_IDLE, LegCommand.MODE_SUPPORT, LegCommand.MODE_DECOMPOSED, LegCommand.MODE_POSITION)
+    assert (L.FAULT_STALE_SENSORS, L.FAULT_STALE_COMMAND, L.FAULT_BAD_INPUT, L.FAULT_UNREACHABLE) == (
+        LegState.FAULT_STALE_SENSORS, LegState.FAULT_STALE_COMMAND, LegState.FAULT_BAD_INPUT,
+        LegState.FAULT_UNREACHABLE)
+
+
+def test_support_force_error_drives_the_vertical_valve_open(leg):
+    u, st = leg.step(0.0, reading(0.0, force=(0, 2000.0, 0)), support(0.0, (0, 0, 2000.0)))  # wants 8000 N
+    assert st.fault == L.FAULT_NONE and st.mode == L.MODE_SUPPORT
+    assert u[1] > 0
+    assert st.foot_force == pytest.approx([0, 0, 500.0], abs=1e-6)     # 2000 N / |K_v|
+    assert st.contact
+
+
+def test_state_reports_foot_in_the_body_frame(leg):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    _, st = leg.step(0.0, reading(0.0, joints=q), support(0.0))
+    assert st.foot_position == pytest.approx(leg.hip + K.forward(q))
+
+
+@pytest.mark.parametrize('bad, field', [
+    (dict(joints=(np.nan, 0.1, 1.5)), 'position'),
+    (dict(joints=(0.9, 0.1, 1.5)), 'position[0]'),
+    (dict(velocity=(0, 40.0, 0)), 'velocity'),
+])
+def test_bad_sensor_reading_closes_the_valves_and_names_the_field(leg, bad, field):
+    u, st = leg.step(0.0, reading(0.0, **bad), support(0.0))
+    assert st.fault == L.FAULT_BAD_INPUT and field in st.reason
+    assert u.tolist() == [0.0, 0.0, 0.0]
+
+
+def test_pressure_out_of_range_is_bad_input(leg):
+    r = reading(0.0)
+    r = L.Reading(r.stamp, r.position, r.velocity, r.pa * 0 + 9e7, r.pb, r.supply)
+    _, st = leg.step(0.0, r, support(0.0))
+    assert st.fault == L.FAULT_BAD_INPUT and 'pressure_a' in st.reason
+
+
+def test_stale_sensors_close_the_valves_then_recover(leg):
+    u, st = leg.step(1.0, reading(0.0), support(1.0))
+    assert st.fault == L.FAULT_STALE_SENSORS and 'old' in st.reason and not u.any()
+    u, st = leg.step(1.04, reading(1.04), support(1.04))
+    assert st.fault == L.FAULT_NONE and u[1] != 0
+
+
+@pytest.mark.parametrize('cmd, fault, field', [
+    (support(0.0, leg_id=2), L.FAULT_BAD_INPUT, 'leg_id'),
+    (support(0.0, (np.nan, 0, 1000)), L.FAULT_BAD_INPUT, 'force'),
+    (support(0.0, (0, 0, 1e6)), L.FAULT_BAD_INPUT, 'force'),
+    (L.Command(0.0, 1, 9), L.FAULT_BAD_INPUT, 'mode'),
+    (L.Command(0.0, 1, L.MODE_POSITION, position=np.array([0.7, 5.0, -0.6])), L.FAULT_UNREACHABLE, 's_r'),
+    (None, L.FAULT_STALE_COMMAND, 'no command'),
+])
+def test_bad_command_holds_position_and_says_why(leg, cmd, fault, field):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    leg.step(0.0, reading(0.0, joints=q), L.Command(0.0, 1, L.MODE_IDLE))
+    moved = q + np.array([0.0, 0.01, 0.0])                  # the piston drifts 10 mm down
+    u, st = leg.step(DT, reading(DT, joints=moved), cmd)
+    assert st.fault == fault and field in st.reason
+    assert u[1] < 0 and u[0] == pytest.approx(0.0) and u[2] == pytest.approx(0.0)   # pulled back to the hold
+
+
+def test_stale_command_holds_position(leg):
+    leg.step(0.0, reading(0.0), support(0.0))
+    _, st = leg.step(0.2, reading(0.2), support(0.0))
+    assert st.fault == L.FAULT_STALE_COMMAND and st.mode == L.MODE_IDLE
+
+
+def test_position_mode_is_rate_limited_from_where_the_leg_is(leg):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    goal = leg.hip + K.forward(q + np.array([0.0, 0.1, 0.0]))
+    u, st = leg.step(0.0, reading(0.0, joints=q), L.Command(0.0, 1, L.MODE_POSITION, position=goal))
+    assert st.fault == L.FAULT_NONE and st.mode == L.MODE_POSITION
+    # the first reference step is speed * dt, not the whole 0.1 m: bumpless
+    assert u[1] == pytest.approx(P['leg_control.position_gain'][1] * P['leg_control.position_speed'][1] * DT)
+
+
+def test_decomposed_mode_force_controls_vertical_and_positions_horizontal(leg):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    goal = leg.hip + K.forward(q + np.array([0.02, 0.0, 0.0]))
+    cmd = L.Command(0.0, 1, L.MODE_DECOMPOSED, np.array([0, 0, 2000.0]), goal)
+    u, st = leg.step(0.0, reading(0.0, joints=q), cmd)
+    assert st.mode == L.MODE_DECOMPOSED
+    assert u[0] > 0 and u[1] > 0 and u[2] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_switch_to_support_is_bumpless(leg):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    goal = leg.hip + K.forward(q + np.array([0.0, 0.01, 0.0]))
+    for k in range(5):
+        u_pos, _ = leg.step(k * DT, reading(k * DT, joints=q), L.Command(k * DT, 1, L.MODE_POSITION, position=goal))
+    # now support with a force equal to the estimate: the output continues from the last voltage
+    t = 5 * DT
+    u, st = leg.step(t, reading(t, joints=q, force=(0, 2000.0, 0)), support(t, (0, 0, 500.0)))
+    assert 0.5 < u_pos[1] < 2.0
+    assert u[1] == pytest.approx(u_pos[1], abs=0.05)
+
+
+def test_end_of_stroke_near_is_reported(leg):
+    _, st = leg.step(0.0, reading(0.0, joints=(0.15, P['leg.s_v_range'][1] - 0.005, np.pi / 2)), support(0.0))
+    assert st.end_of_stroke_near
+    _, st = leg.step(DT, reading(DT), support(DT))
+    assert not st.end_of_stroke_near
+
+
+def test_unknown_leg_id_is_refused():
+    with pytest.raises(ValueError, match='leg_id'):
+        L.LegController(P, 7)

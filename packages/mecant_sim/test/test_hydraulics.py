@@ -1,0 +1,114 @@
+"""The actuator model of 5.1.1 against its calibration targets and physical limits."""
+import numpy as np
+import pytest
+
+from mecant_leg_ctrl import params
+from mecant_sim import experiments as E
+from mecant_sim.bench import ActuatorBench, Load
+from mecant_sim.hydraulics import ActuatorParams, HydraulicModel, quantize
+
+P = params.load()
+
+
+def model(axes=(1,), **changes):
+    return HydraulicModel(ActuatorParams.from_params(P, axes=axes).with_(**changes))
+
+
+def test_table1_forces_at_260_bar():
+    """Full pressure on one side, tank on the other: Table 1's forces (1.2.1)."""
+    m = model(axes=(0, 1, 2))
+    p = 26.0e6
+    assert m.force(np.full(3, p), np.zeros(3)) == pytest.approx([16000, 22800, 421], rel=0.01)
+    assert -m.force(np.zeros(3), np.full(3, p))[0] == pytest.approx(10800, rel=0.01)
+
+
+def test_da_converter_has_12_bit_steps_and_clips():
+    assert quantize(0.001, 12, 5.0) == 0.0
+    assert quantize(0.0013, 12, 5.0) == pytest.approx(10 / 4096)
+    assert quantize([7.0, -9.0], 12, 5.0).tolist() == [5.0, -5.0]
+
+
+def test_blocked_port_swings_over_3_percent_of_the_span():
+    """Fig. 35: 3 % of the 10 V span swings a blocked port 0 -> supply."""
+    assert E.blocked_port_swing(P) == pytest.approx(0.30, abs=0.06)
+
+
+def test_unloaded_vertical_piston_runs_about_300_mm_s_at_full_opening():
+    assert E.unloaded_speed(P, 1) == pytest.approx(0.30, rel=0.15)   # 5.3.5
+
+
+def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
+    """Fig. 44: 20 -> 50 mV gives a first-order-like rise of about 4 s (ours 2.8 s, see docs)."""
+    r = E.fig44_open_loop(P)
+    assert 2.0 < r['tau'] < 6.0
+    assert r['step_to'] > r['step_from']
+
+
+def test_stiction_holds_the_piston_until_breakaway():
+    a = ActuatorParams.from_params(P, axes=(1,))
+    m = HydraulicModel(a)
+    m.set_state([0.1], 0.0)
+    for force, moves in ((0.8 * a.stiction[0], False), (2.0 * a.stiction[0], True)):
+        m.set_state([0.1], force)
+        m.state.pa[:] = (force + m.state.pb * a.area_b) / a.area_a
+        x0 = m.state.x[0]
+        for _ in range(5):   # a few ms: valves closed, pressures barely change
+            m.step(0.001, [0.0], [0.1 - 0.0 / a.k_leg[0]], [0.0])
+        assert (abs(m.state.x[0] - x0) > 1e-6) == moves
+
+
+def test_cavitation_floor_when_a_load_drags_a_closed_valve():
+    """Fig. 42: an expanding chamber fed by nothing stays at vapour pressure, never below."""
+    a = ActuatorParams.from_params(P, axes=(1,))
+    bench = ActuatorBench(a, Load(x0=0.1, mass=300.0, force=lambda x, v: -30000.0), x0=0.1, force0=0.0, pb0=1e5)
+    out = bench.run(lambda t, n, pv: 5.0, 0.3)   # valve drives the a-side: b drains, load drags -x
+    vapour = P['hydraulics.vapour_pressure']
+    assert out['pb'].min() >= vapour - 1.0
+    assert np.any(out['pb'] <= vapour + 1.0)
+
+
+def test_end_stops_cut_the_motion():
+    a = ActuatorParams.from_params(P, axes=(1,))
+    bench = ActuatorBench(a, Load(x0=a.hi[0] - 0.01, mass=50.0), x0=a.hi[0] - 0.01)
+    out = bench.run(lambda t, n, pv: 5.0, 0.5)
+    assert out['x'].max() <= a.hi[0] + 1e-12
+    assert out['x'][-1] == pytest.approx(a.hi[0]) and out['v'][-1] == 0.0
+
+
+def test_supply_sags_when_the_valves_ask_more_than_the_pump():
+    m = model(axes=(0, 1) * 6)
+    m.set_state(0.05, 0.0)
+    for _ in range(300):   # every piston driven open against nothing
+        m.step(0.001, np.full(12, 5.0), m.state.x - 0.0, m.state.v)
+    assert m.state.flow > P['hydraulics.pump_flow']
+    assert m.state.ps < 0.9 * P['hydraulics.supply_pressure']
+
+
+def test_pressure_derivatives_follow_valve_direction():
+    """Positive voltage fills a and empties b (Eq. 65-66); negative the reverse (Eq. 67-68)."""
+    from mecant_sim.hydraulics import chamber_rates
+    a = ActuatorParams.from_params(P, axes=(1,))
+    mid = a.supply / 2
+    dpa, dpb = chamber_rates(a, 0, 1.0, mid, mid, a.supply)
+    assert dpa > 0 > dpb
+    dpa, dpb = chamber_rates(a, 0, -1.0, mid, mid, a.supply)
+    assert dpa < 0 < dpb
+    # a chamber above the supply pushes oil back into it (flow reversal)
+    dpa, _ = chamber_rates(a, 0, 1.0, 1.1 * a.supply, mid, a.supply)
+    assert dpa < 0
+
+
+def test_vectorised_actuators_are_independent_and_identical_to_singles():
+    many = model(axes=(1, 1, 1))
+    many.set_state([0.05, 0.1, 0.15], [1000.0, 2000.0, 3000.0])
+    singles = []
+    for x, f in ((0.05, 1000.0), (0.1, 2000.0), (0.15, 3000.0)):
+        m = model()
+        m.set_state([x], f)
+        singles.append(m)
+    for _ in range(200):
+        many.step(0.001, [0.3, -0.2, 0.1], [0.05, 0.1, 0.15], [0.0, 0.0, 0.0])
+        for m, u, x in zip(singles, (0.3, -0.2, 0.1), (0.05, 0.1, 0.15)):
+            m.step(0.001, [u], [x], [0.0])
+    # the supply is shared, so compare with a tolerance on pressures
+    assert many.state.x == pytest.approx([m.state.x[0] for m in singles], abs=1e-4)

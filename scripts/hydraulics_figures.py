@@ -1,0 +1,172 @@
+#!/usr/bin/env python3
+"""Reproduce the actuator figures of thesis Ch. 5 on our model; print the figures, save PNGs.
+
+    python scripts/hydraulics_figures.py [--out out/hydraulics]
+
+Prints, each with the thesis's value next to ours:
+  calibration (Fig. 35 pressure gain, 5.3.5 speed, Fig. 44 open-loop rise),
+  Figs. 40-42 (lifting the body with 600 N extra), Fig. 65 (1 000 -> 6 000 N),
+  Figs. 60-63 (force control started in the air), Figs. 67-68 (friction
+  feedforward) and the four controllers of 5.3 on one step set (5.3.5).
+"""
+from __future__ import annotations
+
+import argparse
+import pathlib
+
+import matplotlib
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from mecant_leg_ctrl import params as P  # noqa: E402
+from mecant_sim import experiments as E  # noqa: E402
+
+THESIS_TABLE3 = {'leg_control.ff_small_change': [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0],
+                 'leg_control.ff_large_change': [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]}
+
+
+def fig40(p, out):
+    r = E.fig40_lift(p)
+    print(f'Figs. 40-42  ref 3347 N: final estimate {r["final_estimate"]:.0f} N, peak {r["peak_estimate"]:.0f} N '
+          f'(thesis: exceeds, then returns); piston {1e3 * r["final_position"]:.1f} mm '
+          f'(opposing force = reference at {1e3 * r["equilibrium_position"]:.1f} mm + spring); '
+          f'cavitation {r["cavitation_time"]:.2f} s, lowest chamber {r["min_pressure"] / 1e5:.2f} bar, '
+          f'flow reversals {r["flow_reversals"]}')
+    fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    ax[0].plot(r['servo_t'], r['servo_est'], label='estimate (Eq. 72)')
+    ax[0].plot(r['t'], r['true'], label='true (leg spring)', alpha=0.7)
+    ax[0].axhline(r['reference'], ls='--', c='k', label='reference')
+    ax[0].set_ylabel('force [N]')
+    ax[0].set_title('Fig. 40: one leg lifts the body with 600 N extra')
+    ax[1].plot(r['t'], r['u'], label='valve voltage [V]')
+    ax[1].plot(r['t'], 100 * r['x'], label='piston [100 mm]')
+    ax[1].set_title('Fig. 41: control voltage and piston position')
+    ax[2].plot(r['t'], r['pa'] / 1e5, label='a (carrying, smaller area)')
+    ax[2].plot(r['t'], r['pb'] / 1e5, label='b (larger area)')
+    ax[2].set_ylabel('gauge pressure [bar]')
+    ax[2].set_xlabel('time [s]')
+    ax[2].set_title('Fig. 42: chamber pressures')
+    for a in ax:
+        a.legend(loc='best', fontsize=8)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / 'fig40_42_lift.png', dpi=110)
+    plt.close(fig)
+
+
+def calibration(p, out):
+    speed = E.unloaded_speed(p, 1)
+    swing = E.blocked_port_swing(p)
+    r = E.fig44_open_loop(p)
+    print(f'calibration  unloaded vertical speed at 5 V {1e3 * speed:.0f} mm/s (thesis ~300, 5.3.5); '
+          f'blocked port 5-95 % over {swing:.2f} V = {10 * swing:.1f} % of span (thesis 3 %, Fig. 35); '
+          f'Fig. 44 20 -> 50 mV rise time constant {r["tau"]:.1f} s (thesis ~4 s)')
+    fig, ax = plt.subplots(figsize=(8, 4))
+    m = r['t'] > 10
+    ax.plot(r['t'][m] - 15, r['true'][m])
+    ax.set_xlabel('time from the 20 -> 50 mV step [s]')
+    ax.set_ylabel('actuator force [N]')
+    ax.set_title(f'Fig. 44: open-loop step after ground contact (tau = {r["tau"]:.1f} s)')
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / 'fig44_open_loop.png', dpi=110)
+    plt.close(fig)
+
+
+def fig65(p, out):
+    r = E.fig65_step(p)
+    e, t = r['estimate'], r['truth']
+    print(f'Fig. 65      1000 -> 6000 N: estimate within 5 % after {1e3 * e["reach"]:.0f} ms (thesis 100), '
+          f'true (ankle) after {1e3 * t["reach"]:.0f} ms (thesis 160); overshoot estimate {100 * e["overshoot"]:.1f} %, '
+          f'true {100 * t["overshoot"]:.1f} %')
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.step(r['servo_t'] - 1.0, r['servo_est'], where='post', label='estimate (leg computer, 40 ms)')
+    ax.plot(r['t'] - 1.0, r['true'], label='true (ankle)')
+    ax.axhline(6000, ls='--', c='k')
+    ax.fill_between([0, 1.5], 5700, 6300, color='g', alpha=0.1, label='5 % band')
+    ax.set_xlim(-0.2, 1.0)
+    ax.set_xlabel('time from the step [s]')
+    ax.set_ylabel('vertical actuator force [N]')
+    ax.set_title('Fig. 65: reference 1000 -> 6000 N')
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / 'fig65_step.png', dpi=110)
+    plt.close(fig)
+
+
+def in_air(p, out):
+    r = E.leg_in_air(p)
+    print(f'Figs. 60-63  started in the air: contact after {r["contact_time"]:.2f} s at up to '
+          f'{1e3 * r["max_speed"]:.0f} mm/s, integral clamped at {p["leg_control.pi_integral_limit"]} V, '
+          f'final true force {r["final_true"]:.0f} N (ref 3300)')
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    ax[0].plot(r['servo_t'], r['servo_est'], label='estimate')
+    ax[0].plot(r['t'], r['true'], label='true')
+    ax[0].axhline(3300, ls='--', c='k')
+    ax[0].set_ylabel('force [N]')
+    ax[0].legend()
+    ax[1].plot(r['t'], 1e3 * r['x'], label='piston [mm]')
+    ax[1].plot(r['t'], 1e3 * r['v'], label='speed [mm/s]')
+    ax[1].plot(r['t'], 100 * r['u'], label='voltage [10 mV]')
+    ax[1].set_xlabel('time [s]')
+    ax[1].legend()
+    ax[0].set_title('Figs. 60-63: force control started with the foot in the air')
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / 'fig60_63_in_air.png', dpi=110)
+    plt.close(fig)
+
+
+def fig67(p, out):
+    off, on = E.fig67_sequence(p, False), E.fig67_sequence(p, True)
+    thesis = E.fig67_sequence(dict(p, **THESIS_TABLE3), True)
+    cut = 100 * (1 - on['mae'] / off['mae'])
+    print(f'Figs. 67-68  mean |true - ref|: {off["mae"]:.1f} N without, {on["mae"]:.1f} N with feedforward '
+          f'({cut:.0f} % less; thesis 237.7 -> 189.1, 20 %); with the thesis\'s own Table 3 values '
+          f'{thesis["mae"]:.1f} N (tables differ: see docs/HYDRAULICS.md)')
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for a, r, name in ((ax[0], off, 'Fig. 67: without'), (ax[1], on, 'Fig. 68: with')):
+        a.plot(r['t'], r['ref'], 'k--', label='reference')
+        a.plot(r['t'], r['true'], label='true force')
+        a.set_title(f'{name} friction feedforward (MAE {r["mae"]:.0f} N)')
+        a.set_ylabel('force [N]')
+        a.grid(alpha=0.3)
+    ax[1].step(on['servo_t'], on['servo_comp'], where='post', alpha=0.6, label='compensated ref (Fig. 69)')
+    ax[1].legend(fontsize=8)
+    ax[1].set_xlabel('time [s]')
+    fig.tight_layout()
+    fig.savefig(out / 'fig67_68_feedforward.png', dpi=110)
+    plt.close(fig)
+
+
+def controllers(p):
+    table = E.compare_controllers(p)
+    print('5.3.5        controllers on steps 1000->3000, 3000->1000, 2000->6000 N (true force, mean):')
+    print(f'             {"":12s}{"reach [ms]":>12s}{"overshoot":>10s}{"RMS [N]":>9s}{"osc. [N]":>9s}'
+          f'{"Eq. 73":>10s}')
+    for kind, m in table.items():
+        print(f'             {kind:12s}{1e3 * m["reach"]:12.0f}{100 * m["overshoot"]:9.1f}%'
+              f'{m["rms"]:9.0f}{m["oscillation"]:9.0f}{m["index"]:10.3g}')
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--out', type=pathlib.Path, default=pathlib.Path('out/hydraulics'))
+    args = ap.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    p = P.load()
+    calibration(p, args.out)
+    fig40(p, args.out)
+    fig65(p, args.out)
+    in_air(p, args.out)
+    fig67(p, args.out)
+    controllers(p)
+    print(f'plots in {args.out}/')
+
+
+if __name__ == '__main__':
+    main()

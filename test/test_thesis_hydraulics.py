@@ -1,0 +1,56 @@
+"""Thesis Ch. 5 figures reproduced on the actuator model (scripts/hydraulics_figures.py prints them)."""
+import numpy as np
+import pytest
+
+from mecant_leg_ctrl import params
+from mecant_sim import experiments as E
+
+P = params.load()
+
+
+def test_fig40_42_force_settles_on_the_reference_where_the_load_balances_it():
+    r = E.fig40_lift(P)
+    assert r['final_estimate'] == pytest.approx(3347.0, rel=0.02)
+    assert r['peak_estimate'] > 3347.0 * 1.1             # "rapidly exceeds the reference, gradually returns"
+    spring = 3347.0 / P['hydraulics.leg_stiffness'][1]
+    assert r['final_position'] == pytest.approx(r['equilibrium_position'] + spring, abs=1.5e-3)
+    assert r['flow_reversals'] >= 1                      # the valve reverses the flow once the force overshoots
+    assert r['min_pressure'] >= P['hydraulics.vapour_pressure'] - 1.0
+
+
+def test_fig65_step_reaches_the_reference_as_fast_as_the_thesis():
+    """Estimate within 5 % in <= 100 ms, ankle force in <= 160 ms, overshoot <= 10 %."""
+    r = E.fig65_step(P)
+    assert r['estimate']['reach'] <= 0.10 + 1e-9
+    assert r['truth']['reach'] <= 0.16 + 1e-9
+    assert r['truth']['overshoot'] <= 0.10
+
+
+def test_fig67_68_friction_feedforward_cuts_the_mean_error_by_a_fifth():
+    off, on = E.fig67_sequence(P, False), E.fig67_sequence(P, True)
+    assert on['mae'] <= 0.8 * off['mae']
+
+
+def test_fig60_63_leg_in_the_air_moves_down_with_its_integral_clamped_then_settles():
+    r = E.leg_in_air(P)
+    before = r['servo_t'] < r['contact_time'] - 0.05
+    limit = P['leg_control.pi_integral_limit']
+    u_max = limit + P['leg_control.pi_p_gain'] * 3300.0
+    assert r['u'].max() <= u_max + 0.01                 # integral clamped: no wind-up to 5 V
+    assert r['max_speed'] > 0.05                        # moves quickly towards the ground
+    assert r['contact_time'] < 1.0
+    tail = r['t'] > r['t'][-1] - 0.5
+    assert r['true'][tail] == pytest.approx(3300.0, rel=0.1)
+    assert np.ptp(r['true'][tail]) < 100.0              # settled
+
+
+def test_the_four_controllers_compare_as_in_5_3_5():
+    table = E.compare_controllers(P)
+    assert table['pi']['index'] < table['fuzzy']['index']        # PI chosen: smallest error index
+    assert table['compliance']['oscillation'] > 10 * table['pi']['oscillation'] + 100  # unstable (Fig. 48)
+    # the hybrid balances force and position errors instead of following the force (5.3.4, Fig. 59)
+    step = E.fig65_step(P, 'hybrid', 1000.0, 3000.0, feedforward=False)
+    pi = E.fig65_step(P, 'pi', 1000.0, 3000.0, feedforward=False)
+    tail = step['servo_t'] > step['servo_t'][-1] - 0.5
+    hybrid_error = np.mean(step['servo_est'][tail] - 3000.0)
+    assert abs(hybrid_error) > 3 * abs(np.mean(pi['servo_est'][tail] - 3000.0)) + 50.0
