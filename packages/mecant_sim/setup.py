@@ -25,6 +25,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'mecant_sim = mecant_sim.node:main',
         ],
     },
 )

@@ -22,6 +22,7 @@
       nominal_feet: [0.715, 1.2115, -0.61,   0.715, -1.2115, -0.61,
                      0.0,   1.2115, -0.61,   0.0,   -1.2115, -0.61,
                     -0.715, 1.2115, -0.61,  -0.715, -1.2115, -0.61]
+      body_size: [2.6, 1.0, 0.6]    # [m] length, width, height of the body box. est. (Fig. 1 photo: ~1 m wide trunk)
     leg:
       k_r: 5.0                     # [-] horizontal magnification (1.2.1, App. A)
       k_v: -4.0                    # [-] vertical magnification, negative: ankle goes down as piston goes up (App. A)
@@ -139,3 +140,18 @@
       mu: 0.5                      # [-] friction coefficient of the QP friction pyramid. est.: forest soil
       min_normal_force: 200.0      # [N] unilateral support minimum
       stability_min_margin: 0.10   # [m] below this margin the gait should change the support set
+    sim:
+      # PyBullet simulator (mecant_sim.simulation); sensor noise from a seeded generator
+      physics_period: 0.001        # [s] physics and hydraulics step (>= 1 kHz)
+      sensor_period: 0.01          # [s] sensors at 100 Hz (the leg computer sampled every 10 ms, 5.2)
+      clock_period: 0.001          # [s] /clock publishing interval
+      valve_timeout: 0.1           # [s] a valve whose command is older than this closes
+      valve_delay: 0.01            # [s] radial and rotary valves are written 10 ms after the vertical (1.2.2)
+      inclinometer_time_constant: 0.3   # [s] damping of the inclinometer (4.1.3). est.
+      noise_position: 1.0e-4       # [m] potentiometer noise (1 sigma). est.
+      noise_velocity: 2.0e-3       # [m/s] differentiated-potentiometer speed noise. est.
+      noise_pressure: 2.0e+4       # [Pa] pressure sensor noise. est.
+      noise_ripple: 5.0e+4         # [Pa] pump ripple amplitude on the supply line (5.2). est.
+      noise_ripple_frequency: 150.0  # [Hz] pump ripple frequency. est.
+      noise_gyro: 2.0e-3           # [rad/s] rate gyro noise. est.
+      noise_inclinometer: 2.0e-3   # [rad] inclinometer noise. est.

@@ -53,6 +53,7 @@ SCHEMA: dict[str, Spec] = {
     'machine.nominal_altitude': _f('nominal standing altitude [m] (List 1)', 0.2, 1.5),
     'machine.hip_positions': _l('leg frame origins of legs 1..6 in the body frame, xyz each [m]', 18, -3.0, 3.0),
     'machine.nominal_feet': _l('middle of the CWV of legs 1..6, body frame, xyz each [m] (List 1)', 18, -3.0, 3.0),
+    'machine.body_size': _l('body box length, width, height [m] (simulator)', 3, 0.1, 10.0),
     'leg.k_r': _f('horizontal magnification K_r [-] (App. A)', 1.0, 20.0),
     'leg.k_v': _f('vertical magnification K_v [-], negative (App. A)', -20.0, -1.0),
     'leg.r0': _f('radial offset R_0 [m] (App. A)', 0.0, 1.0),
@@ -151,6 +152,19 @@ SCHEMA: dict[str, Spec] = {
     'distribution.min_normal_force': _f('minimum support force [N]', 0.0, 1e4, read_only=False),
     'distribution.stability_min_margin': _f('stability margin below which the support set should change [m]',
                                             0.0, 1.0),
+    'sim.physics_period': _f('physics and hydraulics step [s]', 1e-4, 2e-3),
+    'sim.sensor_period': _f('sensor publishing interval [s]', 1e-3, 0.1),
+    'sim.clock_period': _f('/clock publishing interval [s]', 1e-4, 0.1),
+    'sim.valve_timeout': _f('valve command age that closes the valve [s]', 0.01, 1.0),
+    'sim.valve_delay': _f('delay of the radial and rotary valve writes [s] (1.2.2)', 0.0, 0.04),
+    'sim.inclinometer_time_constant': _f('inclinometer damping time constant [s] (4.1.3)', 0.0, 5.0),
+    'sim.noise_position': _f('potentiometer noise [m]', 0.0, 0.01),
+    'sim.noise_velocity': _f('actuator speed noise [m/s]', 0.0, 0.1),
+    'sim.noise_pressure': _f('pressure sensor noise [Pa]', 0.0, 1e6),
+    'sim.noise_ripple': _f('pump ripple amplitude [Pa] (5.2)', 0.0, 1e6),
+    'sim.noise_ripple_frequency': _f('pump ripple frequency [Hz]', 1.0, 1000.0),
+    'sim.noise_gyro': _f('rate gyro noise [rad/s]', 0.0, 0.1),
+    'sim.noise_inclinometer': _f('inclinometer noise [rad]', 0.0, 0.1),
 }
 
 
