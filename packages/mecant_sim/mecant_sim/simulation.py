@@ -208,7 +208,7 @@ class Simulation:
             if s.stance == 'standing':
                 foot[2] += ground - world[2]                 # reach down (or up) to the ground
             else:
-                foot[2] = self.nominal[i][2] + 0.25          # lifted: lying on the belly
+                foot[2] = self.geo.h0 + self.geo.k_v * 0.02   # lying on the belly: pistons nearly in
             q = K.inverse(rot.T @ (rot @ foot) - self.hips[i], self.geo, check=False)
             q = np.clip(q, [self.geo.s_r_range[0], self.geo.s_v_range[0], -np.inf],
                         [self.geo.s_r_range[1], self.geo.s_v_range[1], np.inf])

@@ -145,9 +145,9 @@ class Terrain:
         d = h - z                                   # penetration below the undisturbed surface
         if soil is not None and c.footprint is not None and math.hypot(x - c.footprint[0], y - c.footprint[1]) > radius:
             c.z_p = 0.0                              # a fresh spot: no footprint yet
-        if d <= 0.0 and (soil is None or d <= c.z_p):
+        if d <= 0.0 or (soil is not None and d <= c.z_p):
             c.anchor = None
-            c.sinkage = 0.0 if soil is None else max(c.z_p, 0.0)
+            c.sinkage = 0.0 if soil is None else c.z_p    # the footprint left under the foot
             return ZERO
         vx, vy, vz = vel
         vn = vx * nx + vy * ny + vz * nz
@@ -157,9 +157,10 @@ class Terrain:
             fn, c.z_p = soil_force(d, -vn, c.z_p, soil.k_plastic * soil.scale, soil.k_elastic * soil.scale,
                                    soil.damping)
             c.footprint = (x, y)
-        c.sinkage = max(d, 0.0)
+        c.sinkage = d
         if fn <= 0.0:
             c.anchor = None
+            c.sinkage = c.z_p if soil is not None else 0.0
             return ZERO
         # friction: a stick spring to an anchor that slides when it would exceed mu * Fn
         if c.anchor is None:
