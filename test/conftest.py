@@ -29,3 +29,13 @@ def processes():
         yield p
     finally:
         p.close()
+
+
+@pytest.fixture
+def sim_graph():
+    """A graph whose clock is the simulator's (no test /clock publisher)."""
+    g = Graph(sim_time=False)
+    try:
+        yield g
+    finally:
+        g.close()
