@@ -231,8 +231,10 @@ class Simulation:
         half = [0.4, 0.4, 0.15]
         col = bc.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
         vis = bc.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=[0.3, 0.5, 0.3, 1])
-        attach = np.array([start[0], start[1], 0.0]) + np.array(s.attach) * [1, 1, 0]
-        pos = attach - np.array([s.rope_length + half[0], 0.0, 0.0]) + [0, 0, half[2] + 0.001]
+        attach = np.array(start) + np.array(s.attach)
+        dz = attach[2] - half[2]
+        reach = math.sqrt(max((s.rope_length + half[0] - 0.05) ** 2 - dz ** 2, 0.0))   # 5 cm slack
+        pos = np.array([attach[0] - reach, attach[1], half[2] + 0.001])
         self.sledge = bc.createMultiBody(s.mass, col, vis, basePosition=pos.tolist())
         bc.changeDynamics(self.sledge, -1, lateralFriction=s.friction, linearDamping=0.0, angularDamping=0.0)
         self.rope = s
