@@ -3,7 +3,7 @@
 
     python scripts/bench_sim.py [--seconds 10] [--scenario flat]
 
-Runs the node as ``mecant_sim`` does (physics thread + executor) with
+Runs the node as ``mecant_sim`` does (stepped from its timer in the executor) with
 nothing subscribed (publishing still costs serialisation), as fast as it goes, after a breakdown per part measured in
 the same run: PyBullet + contacts + hydraulics (the physics step), the
 hydraulic model alone, sensor and truth publishing, /clock publishing. The
@@ -21,7 +21,7 @@ from rclpy.experimental import EventsExecutor
 
 from mecant_leg_ctrl import params as P
 from mecant_sim.hydraulics import HydraulicModel
-from mecant_sim.node import Runner, SimulatorNode, _time_msg
+from mecant_sim.node import SimulatorNode, _time_msg
 from mecant_sim.simulation import Simulation
 
 
@@ -60,11 +60,7 @@ def main():
     from rosgraph_msgs.msg import Clock
     clock = per_sim_second(lambda: node.clock_pub.publish(Clock(clock=stamp)), int(round(d / p['sim.clock_period'])), d)
     t0 = time.perf_counter()
-    runner = Runner(node, d, real_time_factor=0.0)
-    runner.start()
-    while not runner.done.is_set():
-        executor.spin_once(timeout_sec=0.05)
-    runner.join()
+    executor.spin_until_future_complete(node.start(d, real_time_factor=0.0))
     wall = time.perf_counter() - t0
     node.destroy_node()
     executor.shutdown()

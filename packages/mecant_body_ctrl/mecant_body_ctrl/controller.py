@@ -22,6 +22,7 @@ from .errors import InfeasibleDistribution
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
+SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
 
 
@@ -116,10 +117,15 @@ class BodyController:
 
     # --- pieces ------------------------------------------------------------------
     def support_set(self, t: float, legs: dict[int, LegInput]) -> list[int]:
-        """Legs with a fresh state (<= two servo intervals old), no fault and ground contact."""
+        """Legs with a fresh state (<= two servo intervals old), usable sensors and ground contact.
+
+        A leg waiting for commands (FAULT_STALE_COMMAND) or refusing a position
+        target (FAULT_UNREACHABLE) is healthy and may support; a leg without
+        trustworthy sensors (FAULT_STALE_SENSORS, FAULT_BAD_INPUT) may not.
+        """
         timeout = self.p['body_control.stale_leg_timeout']
         return sorted(i for i, leg in legs.items()
-                      if t - leg.stamp <= timeout and leg.fault == 0 and leg.contact)
+                      if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and leg.contact)
 
     def _rule_set(self, n: int) -> list[R.RuleController]:
         key = 6 if n >= 6 else 5 if n == 5 else 4

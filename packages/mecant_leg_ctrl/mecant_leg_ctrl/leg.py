@@ -27,6 +27,7 @@ MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION = 0, 1, 2, 3
 FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
 MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
 MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
+MIN_PRESSURE = -3.0e5      # [Pa] gauge: vacuum (-1 bar) plus sensor noise and ripple; below is a broken sensor
 
 
 @dataclass(frozen=True)
@@ -128,8 +129,8 @@ class LegController:
             return f'position[{k}] = {r.position[k]:.3f} outside the stroke [{self.lo[k]:.3f}, {self.hi[k]:.3f}]'
         for name, values in (('pressure_a', r.pa), ('pressure_b', r.pb), ('supply_pressure', [r.supply])):
             values = np.asarray(values)
-            if np.any((values < -1.01e5) | (values > 1.2 * self.max_pressure)):
-                return f'{name} = {values.tolist()} Pa outside [-1.01e5, {1.2 * self.max_pressure:.3g}]'
+            if np.any((values < MIN_PRESSURE) | (values > 1.2 * self.max_pressure)):
+                return f'{name} = {values.tolist()} Pa outside [{MIN_PRESSURE:g}, {1.2 * self.max_pressure:.3g}]'
         if np.any(np.abs(r.velocity) > MAX_SPEED):
             return f'velocity = {r.velocity.tolist()} beyond {MAX_SPEED} m/s'
         return None

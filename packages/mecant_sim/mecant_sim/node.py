@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import math
 import sys
-import threading
 import time
+
+import rclpy.clock
 
 import numpy as np
 import rclpy
@@ -31,6 +32,7 @@ from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
+from rclpy.task import Future
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
@@ -49,8 +51,8 @@ CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabili
 
 
 def _time_msg(t: float) -> Time:
-    sec = int(math.floor(t))
-    return Time(sec=sec, nanosec=int(round((t - sec) * 1e9)) % 1_000_000_000)
+    ns = int(round(t * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 def _quat_from_roll_pitch(roll: float, pitch: float):
@@ -63,17 +65,24 @@ class SimulatorNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('mecant_sim', **kwargs)
-        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'sim.'))
+        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'sim.', 'leg_control.', 'body_control.'))
         desc = lambda text: ParameterDescriptor(description=text, read_only=True)  # noqa: E731
         scenario = self.declare_parameter('scenario', 'flat', desc('scenario file name or path')).value
         seed = self.declare_parameter('seed', 0, desc('noise seed')).value
         gui = self.declare_parameter('gui', False, desc('show the PyBullet window')).value
+        self.lockstep = self.declare_parameter('lockstep', False, desc(
+            'never run ahead of the controllers: wait for each leg\'s valve command and the body state '
+            'once a period (faster-than-real-time runs)')).value
         self.sim = Simulation(p, scenario, seed, gui)
         self.p = p
         self.steps_per_tick = max(1, int(round(p['sim.clock_period'] / p['sim.physics_period'])))
         self.ticks_per_sample = max(1, int(round(p['sim.sensor_period'] / p['sim.clock_period'])))
         self.tick_count = 0
-        self.lock = threading.Lock()   # the physics thread and the executor's callbacks share the simulation
+        self.followers: dict[str, list[float]] = {}   # lockstep: name -> [period, last stamp]
+        self._late_since: float | None = None
+        self._stepper = None
+        self.done = None
+        self.on_sample = None           # optional hook called after each sensor sample with the sim time
         self.rejected: list[str] = []
         self.clock_pub = self.create_publisher(Clock, '/clock', CLOCK_QOS)
         self.sensor_pubs = {i: self.create_publisher(LegSensors, f'leg_{i}/sensors', qos_profile_sensor_data)
@@ -88,6 +97,12 @@ class SimulatorNode(Node):
         for i in LEGS:
             self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self._on_valve(i, m),
                                      reliable)
+        if self.lockstep:   # expect six legs and the body from the start; a silent one is dropped after 1 s
+            self.followers = {f'leg_{i}': [p['leg_control.servo_period'], 0.0] for i in LEGS}
+            self.followers['body'] = [p['body_control.period'], 0.0]
+            from mecant_msgs.msg import BodyState
+            self.create_subscription(BodyState, 'body/state', lambda m: self._follow(
+                'body', p['body_control.period'], m.header.stamp), reliable)
         self.create_service(ResetSim, 'sim/reset', self._srv_reset)
         self.create_service(SimEvent, 'sim/event', self._srv_event)
         self.get_logger().info(f'scenario {self.sim.scenario.name!r}, seed {seed}')
@@ -105,23 +120,38 @@ class SimulatorNode(Node):
             return self._reject(f'voltage: leg {topic_leg} sent {v}: not finite')
         if any(abs(x) > ValveCommand.VOLTAGE_LIMIT for x in v):
             return self._reject(f'voltage: leg {topic_leg} sent {v}: beyond +-{ValveCommand.VOLTAGE_LIMIT} V')
-        with self.lock:
-            self.sim.set_valves(topic_leg, v)
+        self.sim.set_valves(topic_leg, v)
+        if self.lockstep:
+            self._follow(f'leg_{topic_leg}', self.p['leg_control.servo_period'], m.header.stamp)
+
+    def _follow(self, name: str, period: float, stamp):
+        self.followers[name] = [period, stamp.sec + stamp.nanosec * 1e-9]
+
+    def lagging(self) -> list[str]:
+        """Lockstep: controllers more than one of their periods behind sim time (silent 1 s wall: dropped)."""
+        t, now = self.sim.t, time.monotonic()
+        late = [n for n, (period, stamp) in self.followers.items() if t - stamp > period + 1.5e-3]
+        if not late:
+            self._late_since = None
+            return late
+        if self._late_since is None:
+            self._late_since = now
+        elif now - self._late_since > 1.0:
+            for name in late:
+                self.get_logger().warn(f'lockstep: {name} silent for 1 s wall time; not waiting for it')
+                del self.followers[name]
+            self._late_since = None
+        return late
 
     def _srv_reset(self, req, res):
         try:
-            with self.lock:
-                self.sim.reset(req.scenario or None, int(req.seed))
+            self.sim.reset(req.scenario or None, int(req.seed))
             res.success, res.message = True, f'scenario {self.sim.scenario.name!r}, seed {req.seed}'
         except (ScenarioError, ValueError) as exc:
             res.success, res.message = False, str(exc)
         return res
 
     def _srv_event(self, req, res):
-        with self.lock:
-            return self._event(req, res)
-
-    def _event(self, req, res):
         try:
             if req.event == SimEvent.Request.RELEASE_SUPPORT:
                 res.message = f'released support {self.sim.release_support(int(req.leg_id))!r}'
@@ -142,16 +172,49 @@ class SimulatorNode(Node):
     # -- stepping -----------------------------------------------------------
     def tick(self):
         """One clock period of physics, then /clock (and the sensors when due)."""
-        with self.lock:
-            self.sim.step(self.steps_per_tick)
-            self.tick_count += 1
-            stamp = _time_msg(self.sim.t)
-            self.clock_pub.publish(Clock(clock=stamp))
-            if self.tick_count % self.ticks_per_sample == 0:
-                self.publish_sensors(stamp)
-                self.sim.draw_forces()
-            if self.tick_count % (100 * self.ticks_per_sample) == 0:
-                self.publish_diagnostics(stamp)
+        self.sim.step(self.steps_per_tick)
+        self.tick_count += 1
+        stamp = _time_msg(self.sim.t)
+        self.clock_pub.publish(Clock(clock=stamp))
+        if self.tick_count % self.ticks_per_sample == 0:
+            self.publish_sensors(stamp)
+            self.sim.draw_forces()
+            if self.on_sample is not None:
+                self.on_sample(self.sim.t)
+        if self.tick_count % (100 * self.ticks_per_sample) == 0:
+            self.publish_diagnostics(stamp)
+
+    def start(self, duration: float = math.inf, real_time_factor: float = 1.0, batch: float = 0.01) -> Future:
+        """Step the simulation from a wall timer of this node; the returned future completes after ``duration``.
+
+        Everything runs in the executor's thread (publishing from another
+        thread can deadlock the EventsExecutor with in-process subscribers).
+        Each timer call advances up to ``batch`` simulated seconds, stopping
+        early in lockstep when a controller lags; ``real_time_factor`` > 0
+        paces the simulation to wall time, 0 runs as fast as it goes.
+        """
+        self.done = Future()
+        end = self.sim.t + duration
+        start_wall, start_sim = time.monotonic(), self.sim.t
+        ticks = max(1, int(round(batch / self.p['sim.clock_period'])))
+        wall_clock = rclpy.clock.Clock(clock_type=rclpy.clock.ClockType.STEADY_TIME)
+
+        def step():
+            if self.done.done():
+                return
+            for _ in range(ticks):
+                if self.sim.t >= end - 1e-9:
+                    self._stepper.cancel()
+                    self.done.set_result(self.sim.t)
+                    return
+                if real_time_factor > 0 and (self.sim.t - start_sim) / real_time_factor > time.monotonic() - start_wall:
+                    return
+                if self.lockstep and self.lagging():
+                    return
+                self.tick()
+        period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
+        self._stepper = self.create_timer(period, step, clock=wall_clock)
+        return self.done
 
     def advance(self, seconds: float):
         """Lock-step: ``seconds`` of ticks without serving callbacks (tests spin in between)."""
@@ -217,37 +280,6 @@ class SimulatorNode(Node):
         super().destroy_node()
 
 
-class Runner(threading.Thread):
-    """The physics loop in its own thread while the executor serves callbacks (as Gazebo does).
-
-    ``real_time_factor`` > 0 paces the loop to wall time (1 = real time);
-    0 runs as fast as it goes. Stops after ``duration`` simulated seconds or
-    on :meth:`stop`; :attr:`done` is set when it ends.
-    """
-
-    def __init__(self, node: SimulatorNode, duration: float = math.inf, real_time_factor: float = 1.0):
-        super().__init__(name='mecant_sim_physics', daemon=True)
-        self.node, self.duration, self.rtf = node, duration, real_time_factor
-        self.done = threading.Event()
-        self._stop_request = threading.Event()
-
-    def stop(self):
-        self._stop_request.set()
-
-    def run(self):
-        node = self.node
-        start_wall, start_sim = time.monotonic(), node.sim.t
-        try:
-            while not self._stop_request.is_set() and node.sim.t - start_sim < self.duration - 1e-9:
-                node.tick()
-                if self.rtf > 0:
-                    ahead = (node.sim.t - start_sim) / self.rtf - (time.monotonic() - start_wall)
-                    if ahead > 0:
-                        time.sleep(ahead)
-        finally:
-            self.done.set()
-
-
 def main(args=None) -> None:
     """``mecant_sim [--gui] [--ros-args ...]``; headless unless ``--gui``."""
     argv = list(sys.argv if args is None else args)
@@ -264,14 +296,7 @@ def main(args=None) -> None:
             description='stop after this much simulated time [s] (0 = run until stopped)', read_only=True)).value
         executor = EventsExecutor()
         executor.add_node(node)
-        runner = Runner(node, duration or math.inf, rtf)
-        runner.start()
-        try:
-            while not runner.done.is_set() and rclpy.ok():
-                executor.spin_once(timeout_sec=0.1)
-        finally:
-            runner.stop()
-            runner.join()
+        executor.spin_until_future_complete(node.start(duration or math.inf, rtf))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,0 +1,1 @@
+"""Bring-up of the MECANT I graph: in-process launch, closed-loop runs, joystick, recording."""

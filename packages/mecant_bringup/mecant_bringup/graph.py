@@ -1,0 +1,106 @@
+"""The MECANT I graph in one process: simulator, six leg controllers, body controller.
+
+:class:`MachineGraph` is the in-process equivalent of launching the three
+console scripts: one rclpy context (own DDS domain if asked), one
+EventsExecutor serving every node, the simulator's physics
+(stepped by a wall timer of the simulator node, ``SimulatorNode.start``). Faster than real time the simulator runs in
+*lockstep*: it never gets more than one servo period ahead of a leg
+controller or one body period ahead of the body controller, so control is
+the same at any speed.
+
+    with MachineGraph('soft_soil') as g:
+        g.run(10.0, on_tick=...)
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+import rclpy
+from rclpy.context import Context
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from mecant_body_ctrl.node import BodyControllerNode
+from mecant_leg_ctrl.node import LegControllerNode
+from mecant_sim.node import SimulatorNode
+
+__all__ = ['MachineGraph']
+
+
+def _sim_time() -> list[Parameter]:
+    return [Parameter('use_sim_time', value=True)]
+
+
+class MachineGraph:
+    """Build, run and tear down the whole graph (plus any helper nodes) in this process."""
+
+    def __init__(self, scenario: str = 'flat', seed: int = 0, gui: bool = False, domain_id: int | None = None,
+                 overrides: dict[str, object] | None = None, lockstep: bool = True):
+        self.context = Context()
+        kw = {} if domain_id is None else {'domain_id': domain_id}
+        rclpy.init(context=self.context, **kw)
+        self.executor = EventsExecutor(context=self.context)
+        extra = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+        self.sim = SimulatorNode(context=self.context, parameter_overrides=[
+            Parameter('scenario', value=scenario), Parameter('seed', value=seed), Parameter('gui', value=gui),
+            Parameter('lockstep', value=lockstep), *[x for x in extra if x.name.startswith(('sim.', 'hydraulics.'))]])
+        ctrl = _sim_time() + [x for x in extra if not x.name.startswith('sim.')]
+        self.legs = [LegControllerNode(i, context=self.context, parameter_overrides=ctrl) for i in range(1, 7)]
+        self.body = BodyControllerNode(context=self.context, parameter_overrides=ctrl)
+        self.nodes: list[Node] = [self.sim, *self.legs, self.body]
+        for n in self.nodes:
+            self.executor.add_node(n)
+
+    def add(self, node: Node) -> Node:
+        """Add a helper node (created with ``context=graph.context``)."""
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def helper(self, name: str) -> Node:
+        """A plain node following sim time, for scripted inputs and probes."""
+        return self.add(Node(name, context=self.context, parameter_overrides=_sim_time()))
+
+    @property
+    def t(self) -> float:
+        return self.sim.sim.t
+
+    def run(self, duration: float, real_time_factor: float = 0.0, on_tick: Callable[[float], None] | None = None,
+            tick_period: float = 0.05) -> float:
+        """Simulate ``duration`` s; ``on_tick(t)`` is called about every ``tick_period`` sim seconds.
+
+        Returns the wall time it took.
+        """
+        start = time.monotonic()
+        next_tick = [self.t]
+
+        def sample(t):
+            if on_tick is not None and t >= next_tick[0] - 1e-9:
+                on_tick(t)
+                next_tick[0] = t + tick_period
+        self.sim.on_sample = sample
+        try:
+            self.executor.spin_until_future_complete(self.sim.start(duration, real_time_factor))
+        finally:
+            self.sim.on_sample = None
+        return time.monotonic() - start
+
+    def spin_for(self, wall: float):
+        end = time.monotonic() + wall
+        while time.monotonic() < end:
+            self.executor.spin_once(timeout_sec=max(0.0, min(0.01, end - time.monotonic())))
+
+    def close(self):
+        for n in self.nodes:
+            self.executor.remove_node(n)
+            n.destroy_node()
+        self.executor.shutdown()
+        rclpy.try_shutdown(context=self.context)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
