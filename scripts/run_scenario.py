@@ -1,65 +1,145 @@
 #!/usr/bin/env python3
-"""Run a named MECANT I scenario (the README's main job).
+"""Run a closed-loop MECANT I scenario: simulator, six leg controllers, body controller (the main job).
 
-The PyBullet simulator and the leg controllers are not in the repository
-yet, so no closed-loop scenario can run. Until they land this command runs
-what exists and says so: the body controller's cycle on the nominal standing
-support with the chosen distribution, a roll disturbance for the rule-based
-attitude controller, and the thesis's distribution cases (List 1, Figs.
-21-32, Table 2), writing their PNG figures under --out.
+    python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes] [--seed N] [--realtime]
+
+Runs the named run of ``packages/mecant_bringup/runs/`` (or a path to your
+own run file) to its end with a progress bar, records every topic to a
+rosbag2 bag (MCAP), prints the run's metrics from the bag and writes the
+thesis-style PNG plots next to it. In one process by default (faster than
+real time, in lockstep); ``--processes`` starts one OS process per node.
+``--list`` shows the runs.
 """
+from __future__ import annotations
+
 import argparse
+import os
 import pathlib
+import signal
 import subprocess
 import sys
+import time
 
-import numpy as np
+import rclpy
 
-from mecant_body_ctrl import distribution as D
-from mecant_body_ctrl.controller import BodyController, LegInput, Operator
-from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl import params
+from mecant_bringup import analysis as A
+from mecant_bringup.graph import MachineGraph
+from mecant_bringup.recorder import BagRecorder
+from mecant_bringup.runs import RunDriver, RunError, available_runs, load_run
 
 HERE = pathlib.Path(__file__).resolve().parent
 
 
-def body_cycle_demo(duration: float) -> None:
-    p = params.load()
-    feet = np.asarray(p['machine.nominal_feet']).reshape(6, 3)
-    hips = np.asarray(p['machine.hip_positions']).reshape(6, 3)
-    geo = K.LegGeometry.from_params(p)
-    for method in ('pseudoinverse', 'two_phase', 'qp'):
-        bc = BodyController(p)
-        bc.set_method(method)
-        dt, roll_torques = p['body_control.period'], []
-        for k in range(int(duration / dt)):
-            t = k * dt
-            legs = {i + 1: LegInput(feet[i], K.inverse(feet[i] - hips[i], geo), t) for i in range(6)}
-            roll = np.radians(5.0) if 1.0 <= t < 2.0 else 0.0          # a 5 degree roll disturbance
-            out = bc.step(t, legs, roll, 0.0, [0, 0, 0], Operator())
-            roll_torques.append(out.wrench[3])
-        fz = sum(f[2] for f in out.forces.values())
-        print(f'  {method:14} last cycle: sum Fz {fz:8.1f} N, feasible {out.feasibility.feasible}, '
-              f'max Ft/Fn {out.feasibility.max_ratio:.3f}, margin {out.feasibility.stability_margin:.2f} m, '
-              f'roll torque during the 5 deg disturbance {min(roll_torques):.0f} N m')
+def progress(t: float, total: float, width: int = 40) -> None:
+    if not sys.stderr.isatty():
+        return
+    k = int(width * min(1.0, t / total))
+    sys.stderr.write(f'\r  [{"#" * k}{"." * (width - k)}] {t:6.2f} / {total:.1f} s sim')
+    sys.stderr.flush()
+
+
+def in_process(run, args, bag: pathlib.Path) -> float:
+    with MachineGraph(run.scenario, args.seed, args.gui) as g:
+        helper = g.helper('run_driver')
+        driver = RunDriver(helper, run)
+        recorder = BagRecorder(helper, bag)
+        try:
+            wall = g.run(args.duration, 1.0 if args.realtime else 0.0,
+                         on_tick=lambda t: (driver.tick(t), progress(t, args.duration)), tick_period=0.01)
+        finally:
+            recorder.close()
+        for line in driver.log:
+            print(f'  {line}')
+        return wall
+
+
+def multi_process(run, args, bag: pathlib.Path) -> float:
+    """One OS process per node on an isolated DDS domain; this process drives and records."""
+    domain = 100 + os.getpid() % 100
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    sim_time = ['-p', 'use_sim_time:=true']
+    cmds = [['mecant_sim', '--ros-args', '-p', f'scenario:={run.scenario}', '-p', f'seed:={args.seed}',
+             '-p', 'lockstep:=true', '-p', f'real_time_factor:={1.0 if args.realtime else 0.0}',
+             '-p', f'duration:={args.duration + 0.5}', '-p', f'gui:={str(args.gui).lower()}']]
+    cmds += [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *sim_time] for i in range(1, 7)]
+    cmds += [['body_controller', '--ros-args', *sim_time]]
+    procs = [subprocess.Popen(c, env=env) for c in cmds[1:]]   # controllers first: the sim waits for them
+    time.sleep(1.0)
+    procs.insert(0, subprocess.Popen(cmds[0], env=env))
+    rclpy.init()
+    from rclpy.experimental import EventsExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    node = Node('run_driver', parameter_overrides=[Parameter('use_sim_time', value=True)])
+    ex = EventsExecutor()
+    ex.add_node(node)
+    driver = RunDriver(node, run)
+    recorder = BagRecorder(node, bag)
+    node.create_timer(0.01, lambda: (driver.tick(now(node)), progress(now(node), args.duration)))
+    start = time.monotonic()
+    try:
+        while now(node) < args.duration and procs[0].poll() is None:
+            ex.spin_once(timeout_sec=0.1)
+    finally:
+        wall = time.monotonic() - start
+        recorder.close()
+        for p in procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        for p in procs:
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return wall
+
+
+def now(node) -> float:
+    return node.get_clock().now().nanoseconds * 1e-9
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('scenario', nargs='?', default='altitude_attitude')
-    ap.add_argument('--duration', type=float, default=3.0)
-    ap.add_argument('--out', default='out')
-    args, _ = ap.parse_known_args()
-    print(f'scenario {args.scenario!r}: the simulator and leg controllers have not landed yet '
-          '(issues 4, 5); running what exists instead.')
-    print('List 1 (thesis 4.3), two-phase distribution of 12 kN weight and -1800 N along x [kN]:')
-    f = D.two_phase([[0.715, 1.2115, -0.61], [0.0, -1.2115, -0.61], [-0.715, 1.2115, -0.61]],
-                    [-1800, 0, 12000, 0, 0, 0])
-    print(np.array2string(f.T / 1000, precision=4, suppress_small=True))
-    print('Body-controller cycle on the nominal six-leg support:')
-    body_cycle_demo(args.duration)
-    return subprocess.call([sys.executable, str(HERE / 'distribution_figures.py'),
-                            '--out', str(pathlib.Path(args.out) / 'distribution')])
+    ap.add_argument('run', nargs='?', default='altitude_attitude', help='run name or path to a run file')
+    ap.add_argument('--duration', type=float, help='simulated seconds (default: the run file\'s)')
+    ap.add_argument('--bag', type=pathlib.Path, help='bag directory (default out/runs/NAME_<time>)')
+    ap.add_argument('--gui', action='store_true', help='show the PyBullet window')
+    ap.add_argument('--processes', action='store_true', help='one OS process per node')
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
+    ap.add_argument('--list', action='store_true', help='list the runs and exit')
+    args = ap.parse_args()
+    if args.list:
+        for name in available_runs():
+            print(f'{name:20s} {load_run(name).description}')
+        return 0
+    try:
+        run = load_run(args.run)
+    except RunError as exc:
+        print(f'run_scenario: {exc}', file=sys.stderr)
+        return 2
+    args.duration = args.duration or run.duration
+    bag = args.bag or pathlib.Path('out/runs') / f'{run.name}_{time.strftime("%Y%m%d_%H%M%S")}'
+    bag.parent.mkdir(parents=True, exist_ok=True)
+    print(f'run {run.name!r}: {run.description}\n  scenario {run.scenario!r}, {args.duration:g} s, '
+          f'{"one process per node" if args.processes else "one process"}, bag {bag}')
+    wall = (multi_process if args.processes else in_process)(run, args, bag)
+    if sys.stderr.isatty():
+        sys.stderr.write('\n')
+    print(f'  {args.duration:g} s simulated in {wall:.1f} s wall (real-time factor {args.duration / wall:.2f})')
+    series = A.read_bag(bag)
+    results = A.evaluate(series, run.metrics, run.settle)
+    print(f'  {"metric":22s} {"value":>10s} {"limit":>8s}  result')
+    failed = 0
+    for name, (value, limit, ok, text) in results.items():
+        failed += not ok
+        print(f'  {name:22s} {value:10.3f} {limit:8.3g}  {"PASS" if ok else "FAIL"}  {text}')
+    plots = A.plot(series, bag.parent / f'{bag.name}_plots', run.name)
+    print(f'  plots: {", ".join(str(p) for p in plots)}')
+    return 1 if failed else 0
 
 
 if __name__ == '__main__':

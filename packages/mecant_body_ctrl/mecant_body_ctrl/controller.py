@@ -62,6 +62,7 @@ class BodyOutput:
     compute_time: float
     held: bool = False                         # distribution failed: last safe forces held
     messages: list[str] = field(default_factory=list)
+    positions: dict[int, np.ndarray] = field(default_factory=dict)   # decomposed mode: foot targets, body frame
 
 
 class BodyController:
@@ -92,6 +93,11 @@ class BodyController:
         self._last_alt = None
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
+        self._anchors: dict[int, np.ndarray] = {}
+        self._attitude: np.ndarray | None = None
+        self._alt_prev: float | None = None
+        self._alt_rate = 0.0
+        self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
 
@@ -158,7 +164,16 @@ class BodyController:
         return FZ.assess(feet, forces, mu=self.p['distribution.mu'],
                          min_normal=self.p['distribution.min_normal_force'], cg_xy=cg_xy,
                          min_margin=self.p['distribution.stability_min_margin'],
-                         actuator_forces=tau, actuator_limits=np.tile(self.actuator_limits, (len(feet), 1, 1)))
+                         actuator_forces=tau, actuator_limits=np.tile(self._checked_limits(), (len(feet), 1, 1)))
+
+    def _checked_limits(self) -> np.ndarray:
+        """Actuator limits that bind: in decomposed mode (6.2) the radial and rotary actuators are
+        position-controlled, so only the vertical actuator's force limit applies."""
+        if self.leg_mode != 'decomposed':
+            return self.actuator_limits
+        lim = self.actuator_limits.copy()
+        lim[[0, 2]] = [-np.inf, np.inf]
+        return lim
 
     # --- the cycle -------------------------------------------------------------
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
@@ -173,8 +188,10 @@ class BodyController:
         dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
         self._last_t = t
         support = self.support_set(t, legs)
+        self._update_anchors(legs, support, dt)
         msgs: list[str] = []
-        f_roll, f_pitch = self._filters[0](roll), self._filters[1](pitch)
+        f_roll, f_pitch = self._fuse(self._filters[0](roll), self._filters[1](pitch), gyro, dt)
+        roll, pitch = f_roll, f_pitch
         if len(support) < 3:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
         feet = np.array([legs[i].foot for i in support])
@@ -200,13 +217,20 @@ class BodyController:
         u_g = R.gravity_direction(roll, pitch)
         base = R.gravity_wrench(u_g, self.mass, self.g, self.cg)
         # Altitude force along the path-frame vertical, attitude torques about body x, y (Eq. 23-24).
+        # The corrections join the operator's share: when the support cannot carry them all
+        # (4.3 feasibility), they are scaled down with it instead of the cycle giving up.
         up = -u_g
-        base[:3] += self._rule_out[0] * up
-        base[3:5] += self._rule_out[1:]
+        corr = np.zeros(6)
+        if self._alt_prev is not None:   # filtered altitude rate for the damping term
+            self._alt_rate += 0.3 * ((alt - self._alt_prev) / dt - self._alt_rate)
+        self._alt_prev = alt
+        corr[:3] = (self._rule_out[0] - self.p['body_control.altitude_damping'] * self._alt_rate) * up
+        corr[3:5] = self._rule_out[1:] - self.p['body_control.attitude_damping'] * gyro[:2]
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode == 'utility':
             oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
+        oper = oper + corr
         cg_xy = self.cg[:2]
         failed = []
 
@@ -240,10 +264,45 @@ class BodyController:
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces = result
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
-                          tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages)
+                          tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages,
+                          positions=self.foot_targets())
+
+    def _fuse(self, roll: float, pitch: float, gyro: np.ndarray, dt: float) -> tuple[float, float]:
+        """Attitude from the (median-filtered) inclinometer and the rate gyro.
+
+        The inclinometer is damped and reads body accelerations as tilt
+        (4.1.3); integrating the gyro and pulling the result towards the
+        inclinometer with time constant ``attitude_fusion_time`` removes both
+        the lag and the false tilt of a swaying body. 0 uses the inclinometer
+        alone, as the thesis did.
+        """
+        tau = self.p['body_control.attitude_fusion_time']
+        meas = np.array([roll, pitch])
+        if tau <= 0.0 or self._attitude is None:
+            self._attitude = meas
+        else:
+            self._attitude = self._attitude + np.asarray(gyro[:2]) * dt
+            self._attitude += min(1.0, dt / tau) * (meas - self._attitude)
+        return float(self._attitude[0]), float(self._attitude[1])
+
+    def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float) -> None:
+        """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.
+
+        In motion mode the places move against the body's velocity and yaw
+        rate references, so the body sways and turns over its feet.
+        """
+        self._anchors = {i: self._anchors.get(i, legs[i].foot.copy()) for i in support}
+        if self.mode in ('motion', 'walk'):
+            c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
+            for a in self._anchors.values():
+                a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
+
+    def foot_targets(self) -> dict[int, np.ndarray]:
+        return {i: a.copy() for i, a in self._anchors.items()}
 
     def _hold(self, t0, support, roll, pitch, msgs) -> BodyOutput:
         held = {i: f for i, f in self._last_forces.items() if i in support}
         feas = FZ.Feasibility(upward_force=True, change_support_set=True, messages=list(msgs))
         return BodyOutput(held, np.zeros(6), np.zeros(6), feas, 0.0, support, float('nan'), roll, pitch,
-                          (0, 0, 0), time.perf_counter() - t0, held=True, messages=msgs)
+                          (0, 0, 0), time.perf_counter() - t0, held=True, messages=msgs,
+                          positions=self.foot_targets())

@@ -163,6 +163,10 @@ class BodyControllerNode(Node):
         stamp = self.get_clock().now().to_msg()
         for i, f in out.forces.items():
             cmd = LegCommand(leg_id=i, mode=LegCommand.MODE_SUPPORT, force=Vector3(x=f[0], y=f[1], z=f[2]))
+            if self.core.leg_mode == 'decomposed' and i in out.positions:
+                cmd.mode = LegCommand.MODE_DECOMPOSED
+                cmd.position = Point(x=float(out.positions[i][0]), y=float(out.positions[i][1]),
+                                     z=float(out.positions[i][2]))
             cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
             self.cmd_pubs[i].publish(cmd)
         self._publish_outputs(stamp, out)

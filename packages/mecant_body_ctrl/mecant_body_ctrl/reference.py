@@ -209,10 +209,14 @@ class RuleController:
         return self._saturation(err)
 
     def _release(self) -> float:
-        """Back to error checking; re-entry soon after a release is chatter: hold one more interval."""
+        """Back to error checking; a release soon after the last one is chatter: hold one more interval.
+
+        The extra interval is granted once per release (a second request
+        releases), so a sign change of the error can never keep a stale
+        output alive.
+        """
         if self._since_release <= self.p.oscillation_window and self._hold == 0:
             self._hold = 1
-            self._since_release = 0
             return self.output
         self.state, self.direction, self._hold = IDLE, 0, 0
         self._since_release = 0
@@ -233,10 +237,9 @@ class RuleController:
             return self.output
         if self.state == ACCELERATING:
             if self._hold:                                       # the extra interval against chatter
-                self._hold = 0
-                if abs(error) <= RELEASE_FRACTION * p.dead_zone:
-                    self.state, self.direction, self.output = IDLE, 0, 0.0
-                    return 0.0
+                if abs(error) <= RELEASE_FRACTION * p.dead_zone or error * self.direction <= 0:
+                    return self._release()
+                self._hold = 0                                   # error grew again: keep correcting
             if error * self.direction <= 0 or abs(error) <= RELEASE_FRACTION * p.dead_zone:   # overshoot or well inside
                 return self._release()
             if abs(error) < p.braking_distance:

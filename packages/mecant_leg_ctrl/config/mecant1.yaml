@@ -103,7 +103,7 @@
       ff_speed_threshold: 0.02     # [m/s] (rotary: rad/s) speeds below are "at rest" (static case)
       speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
-      position_gain: [100.0, 100.0, 30.0]  # [V/m, V/m, V/rad] position loop for swing / placement. est.
+      position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops (swing, placement, decomposed support). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
       position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
     body_control:
       period: 0.033                # [s] body force loop (4.4)
@@ -132,6 +132,11 @@
       rules_attitude_6: [0.0087, 4000.0, 4000.0, 0.0, 0.75, 0.015, 0.02, 1500.0, 3.0, 2.0, 0.15, 2.0, 150000.0, 3.0]
       rules_attitude_5: [0.0087, 4200.0, 4200.0, 0.0, 0.75, 0.015, 0.02, 1600.0, 3.0, 2.0, 0.15, 2.0, 160000.0, 3.0]
       rules_attitude_4: [0.0087, 4500.0, 4500.0, 0.0, 0.75, 0.015, 0.02, 1800.0, 3.0, 2.0, 0.15, 2.0, 170000.0, 3.0]
+      altitude_damping: 8000.0    # [N/(m/s)] rate damping of the altitude, added to the rules (0: the rules alone). est.
+      attitude_damping: 8000.0    # [N m/(rad/s)] rate damping of roll and pitch from the gyro, added to the rules (0: the rules alone, 4.1.3). est.
+      attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
+      leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
+                                  # horizontal position held where each foot landed (6.2)
       stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
       stabilising_max: 1500.0      # [N] its cap
     distribution:

@@ -78,7 +78,7 @@ class SimulatorNode(Node):
         self.steps_per_tick = max(1, int(round(p['sim.clock_period'] / p['sim.physics_period'])))
         self.ticks_per_sample = max(1, int(round(p['sim.sensor_period'] / p['sim.clock_period'])))
         self.tick_count = 0
-        self.followers: dict[str, list[float]] = {}   # lockstep: name -> [period, last stamp]
+        self.followers: dict[str, list] = {}   # lockstep: name -> [period, last stamp, heard]
         self._late_since: float | None = None
         self._stepper = None
         self.done = None
@@ -98,8 +98,8 @@ class SimulatorNode(Node):
             self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self._on_valve(i, m),
                                      reliable)
         if self.lockstep:   # expect six legs and the body from the start; a silent one is dropped after 1 s
-            self.followers = {f'leg_{i}': [p['leg_control.servo_period'], 0.0] for i in LEGS}
-            self.followers['body'] = [p['body_control.period'], 0.0]
+            self.followers = {f'leg_{i}': [p['leg_control.servo_period'], 0.0, False] for i in LEGS}
+            self.followers['body'] = [p['body_control.period'], 0.0, False]
             from mecant_msgs.msg import BodyState
             self.create_subscription(BodyState, 'body/state', lambda m: self._follow(
                 'body', p['body_control.period'], m.header.stamp), reliable)
@@ -125,22 +125,26 @@ class SimulatorNode(Node):
             self._follow(f'leg_{topic_leg}', self.p['leg_control.servo_period'], m.header.stamp)
 
     def _follow(self, name: str, period: float, stamp):
-        self.followers[name] = [period, stamp.sec + stamp.nanosec * 1e-9]
+        self.followers[name] = [period, stamp.sec + stamp.nanosec * 1e-9, True]
 
     def lagging(self) -> list[str]:
-        """Lockstep: controllers more than one of their periods behind sim time (silent 1 s wall: dropped)."""
+        """Lockstep: controllers more than one of their periods behind sim time.
+
+        One that stays silent is dropped (and logged): after 1 s of wall time
+        once it has been heard, after 30 s if it never was (process start-up).
+        """
         t, now = self.sim.t, time.monotonic()
-        late = [n for n, (period, stamp) in self.followers.items() if t - stamp > period + 1.5e-3]
+        late = [n for n, (period, stamp, _) in self.followers.items() if t - stamp > period + 1.5e-3]
         if not late:
             self._late_since = None
             return late
         if self._late_since is None:
             self._late_since = now
-        elif now - self._late_since > 1.0:
-            for name in late:
-                self.get_logger().warn(f'lockstep: {name} silent for 1 s wall time; not waiting for it')
+        for name in late:
+            heard = self.followers[name][2]
+            if now - self._late_since > (1.0 if heard else 30.0):
+                self.get_logger().warn(f'lockstep: {name} silent; not waiting for it until it speaks again')
                 del self.followers[name]
-            self._late_since = None
         return late
 
     def _srv_reset(self, req, res):

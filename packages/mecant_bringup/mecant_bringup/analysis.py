@@ -1,0 +1,324 @@
+"""Read a run's rosbag, compute the scenario metrics and draw the thesis-style figures.
+
+Everything here works from the bag alone (its truth topics included), so
+anyone can check a run afterwards: ``scripts/plot_bag.py BAG`` and
+``scripts/run_scenario.py`` both use :func:`read_bag`, :data:`METRICS` and
+:func:`plot`.
+"""
+from __future__ import annotations
+
+import math
+import pathlib
+from dataclasses import dataclass, field
+
+import numpy as np
+from rosbags.rosbag2 import Reader
+
+from .recorder import typestore
+
+__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'plot']
+
+ATTITUDE_DEAD_ZONE = math.radians(0.5)   # body_control.rules_attitude_* dead zone (0.0087 rad)
+ALTITUDE_DEAD_ZONE = 0.015               # body_control.rules_altitude_* dead zone [m]
+
+
+@dataclass
+class Series:
+    """The run as arrays over sim time [s]."""
+
+    t: np.ndarray = field(default_factory=lambda: np.zeros(0))            # truth odom times
+    altitude: np.ndarray = field(default_factory=lambda: np.zeros(0))     # truth body origin z [m]
+    roll: np.ndarray = field(default_factory=lambda: np.zeros(0))         # truth [rad]
+    pitch: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    body_t: np.ndarray = field(default_factory=lambda: np.zeros(0))       # body/state times
+    altitude_ref: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    deadman: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    wrench_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    wrench: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # body force order
+    leg_t: dict = field(default_factory=dict)        # leg -> times of leg_N/state
+    leg_est: dict = field(default_factory=dict)      # leg -> (n, 3) estimated foot force, body frame
+    cmd_t: dict = field(default_factory=dict)
+    cmd: dict = field(default_factory=dict)          # leg -> (n, 3) force orders
+    true_t: dict = field(default_factory=dict)
+    true: dict = field(default_factory=dict)         # leg -> (n, 3) true foot force, base_link
+    sink_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    sinkage: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
+    topics: dict = field(default_factory=dict)       # topic -> message count
+
+
+def _rpy(q) -> tuple[float, float]:
+    roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
+    return roll, pitch
+
+
+def read_bag(path: str | pathlib.Path) -> Series:
+    """The topics the metrics and plots need, from a rosbag2 bag (a directory) or split bags."""
+    path = pathlib.Path(path)
+    parts = [path] if (path / 'metadata.yaml').exists() else sorted(p for p in path.iterdir()
+                                                                    if (p / 'metadata.yaml').exists())
+    if not parts:
+        raise FileNotFoundError(f'{path}: no rosbag2 bag (metadata.yaml) here; a killed recording? '
+                                f'run scripts/record.py --recover {path}')
+    store = typestore()
+    rows: dict[str, list] = {}
+    counts: dict[str, int] = {}
+    for part in parts:
+        with Reader(part) as reader:
+            for conn, stamp, raw in reader.messages():
+                counts[conn.topic] = counts.get(conn.topic, 0) + 1
+                if conn.topic.startswith(('/sim/truth', '/body', '/leg_', 'body', 'leg_')) or 'leg_' in conn.topic:
+                    rows.setdefault(conn.topic, []).append((stamp * 1e-9, store.deserialize_cdr(raw, conn.msgtype)))
+    s = Series(topics=counts)
+
+    def topic(name):
+        return rows.get(name, rows.get(name.lstrip('/'), rows.get('/' + name, [])))
+    odom = topic('/sim/truth/odom')
+    if odom:
+        s.t = np.array([t for t, _ in odom])
+        s.altitude = np.array([m.pose.pose.position.z for _, m in odom])
+        rp = np.array([_rpy(m.pose.pose.orientation) for _, m in odom])
+        s.roll, s.pitch = rp[:, 0], rp[:, 1]
+        s.xy = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for _, m in odom])
+    body = topic('/body/state')
+    if body:
+        s.body_t = np.array([t for t, _ in body])
+        s.altitude_ref = np.array([m.altitude_reference for _, m in body])
+        s.deadman = np.array([m.deadman for _, m in body])
+    wrench = topic('/body/wrench_reference')
+    if wrench:
+        s.wrench_t = np.array([t for t, _ in wrench])
+        s.wrench = np.array([[m.wrench.force.x, m.wrench.force.y, m.wrench.force.z,
+                              m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z] for _, m in wrench])
+    for i in range(1, 7):
+        st = topic(f'/leg_{i}/state')
+        if st:
+            s.leg_t[i] = np.array([t for t, _ in st])
+            s.leg_est[i] = np.array([[m.foot_force.x, m.foot_force.y, m.foot_force.z] for _, m in st])
+        cm = topic(f'/leg_{i}/command')
+        if cm:
+            s.cmd_t[i] = np.array([t for t, _ in cm])
+            s.cmd[i] = np.array([[m.force.x, m.force.y, m.force.z] for _, m in cm])
+        tf = topic(f'/sim/truth/leg_{i}/foot_force')
+        if tf:
+            s.true_t[i] = np.array([t for t, _ in tf])
+            s.true[i] = np.array([[m.wrench.force.x, m.wrench.force.y, m.wrench.force.z] for _, m in tf])
+    sink = topic('/sim/truth/sinkage')
+    if sink:
+        s.sink_t = np.array([t for t, _ in sink])
+        s.sinkage = np.array([list(m.data) for _, m in sink])
+    return s
+
+
+# -- metrics: each returns {name: (value, limit, passed, text)} --------------------------------
+def _row(value, limit, ok, text):
+    return (float(value), limit, bool(ok), text)
+
+
+def attitude_recovery(s: Series, settle: float) -> dict:
+    """After each disturbance (|attitude| > 2 deg), time from its peak back inside the dead zone (<= 1 s)."""
+    out = {}
+    for name, a in (('roll', s.roll), ('pitch', s.pitch)):
+        after = s.t >= settle
+        t, x = s.t[after], np.abs(a[after])
+        worst, n, k = 0.0, 0, 0
+        while k < len(t):
+            if x[k] > math.radians(2.0):
+                j = k
+                while j < len(t) and x[j] > ATTITUDE_DEAD_ZONE:   # the whole excursion
+                    j += 1
+                seg = slice(k, j)
+                peak = k + int(np.argmax(x[seg]))
+                back = t[j] - t[peak] if j < len(t) else math.inf
+                worst, n, k = max(worst, back), n + 1, j
+            k += 1
+        peak_deg = math.degrees(np.max(x)) if len(x) else 0.0
+        out[f'{name}_recovery'] = _row(worst, 1.0, n > 0 and worst <= 1.0,
+                                       f'{n} disturbance(s), peak {peak_deg:.1f} deg, back in the '
+                                       f'{math.degrees(ATTITUDE_DEAD_ZONE):.1f} deg dead zone after {worst:.2f} s')
+    return out
+
+
+def altitude_steps(s: Series, settle: float) -> dict:
+    """Each altitude reference step reached (inside the dead zone) without overshooting it far."""
+    if not len(s.body_t):
+        return {'altitude_steps': _row(math.inf, 0.0, False, 'no body/state in the bag')}
+    ref_at = np.interp(s.t, s.body_t, s.altitude_ref)
+    steps = np.nonzero(np.abs(np.diff(s.altitude_ref)) > 1e-6)[0]
+    worst_over, worst_time = 0.0, 0.0
+    for k in steps:
+        t0, new, old = s.body_t[k + 1], s.altitude_ref[k + 1], s.altitude_ref[k]
+        nxt = s.body_t[steps[steps > k][0] + 1] if np.any(steps > k) else s.t[-1]
+        seg = (s.t >= t0) & (s.t < nxt)
+        err = (s.altitude[seg] - new) * np.sign(new - old)     # > 0: beyond the new reference
+        inside = np.nonzero(np.abs(s.altitude[seg] - new) <= ALTITUDE_DEAD_ZONE)[0]
+        worst_time = max(worst_time, (s.t[seg][inside[0]] - t0) if len(inside) else math.inf)
+        worst_over = max(worst_over, float(err.max(initial=0.0)) - ALTITUDE_DEAD_ZONE)
+    tail = s.t > max(settle, s.t[-1] - 2.0)
+    hold = float(np.max(np.abs(s.altitude[tail] - ref_at[tail]))) if tail.any() else math.inf
+    return {'altitude_step_time': _row(worst_time, 3.0, worst_time <= 3.0, f'{len(steps)} step(s) reached after '
+                                       f'{worst_time:.2f} s at worst'),
+            'altitude_overshoot': _row(max(worst_over, 0.0), 0.01, worst_over <= 0.01,
+                                       f'{1e3 * max(worst_over, 0.0):.0f} mm beyond the far side of the dead zone'),
+            'altitude_hold': _row(hold, 0.03, hold <= 0.03, f'last 2 s within {1e3 * hold:.0f} mm of the reference')}
+
+
+def force_sum(s: Series, settle: float) -> dict:
+    """After the first second, the sum of estimated vertical leg forces within 10 % of the body force order."""
+    if not len(s.wrench_t) or not s.leg_t:
+        return {'force_sum': _row(math.inf, 0.1, False, 'no wrench reference / leg states in the bag')}
+    t = s.wrench_t[s.wrench_t > max(settle, s.wrench_t[0] + 1.0)]
+    est = sum(np.interp(t, s.leg_t[i], s.leg_est[i][:, 2]) for i in s.leg_t)
+    order = np.interp(t, s.wrench_t, s.wrench[:, 2])
+    err = np.abs(est - order) / np.maximum(np.abs(order), 1.0)
+    p95 = float(np.percentile(err, 95))
+    return {'force_sum': _row(p95, 0.10, p95 <= 0.10, f'95 % of samples within {100 * p95:.1f} % '
+                              f'(mean {100 * err.mean():.1f} %) of the body force order')}
+
+
+def _window(s: Series, start: float):
+    return s.t >= start
+
+
+def support_release(s: Series, settle: float, release: float = 3.0) -> dict:
+    before = (s.t > release - 0.5) & (s.t < release)
+    after = s.t >= release
+    base = float(np.mean(s.altitude[before])) if before.any() else float(s.altitude[after][0])
+    dz = float(np.max(np.abs(s.altitude[after] - base)))
+    att = math.degrees(max(np.max(np.abs(s.roll[after])), np.max(np.abs(s.pitch[after]))))
+    return {'release_altitude': _row(dz, 0.03, dz <= 0.03, f'altitude moved {1e3 * dz:.0f} mm (limit 30)'),
+            'release_attitude': _row(att, 3.0, att <= 3.0, f'|roll|, |pitch| up to {att:.1f} deg (limit 3)')}
+
+
+def soft_soil(s: Series, settle: float) -> dict:
+    w = _window(s, settle)
+    att = math.degrees(max(np.max(np.abs(s.roll[w])), np.max(np.abs(s.pitch[w]))))
+    sink = float(np.max(s.sinkage)) if s.sinkage.size else 0.0
+    return {'soil_attitude': _row(att, 2.0, att <= 2.0, f'|roll|, |pitch| up to {att:.1f} deg (limit 2)'),
+            'soil_sinkage': _row(sink, 0.05, sink >= 0.05, f'deepest foot sank {1e3 * sink:.0f} mm (at least 50)')}
+
+
+def stand_up(s: Series, settle: float) -> dict:
+    final = float(np.mean(s.altitude[s.t > s.t[-1] - 1.0]))
+    att = math.degrees(max(abs(s.roll[-1]), abs(s.pitch[-1])))
+    return {'stand_altitude': _row(abs(final - 0.61), 0.03, abs(final - 0.61) <= 0.03,
+                                   f'final altitude {final:.3f} m (0.61 wanted)'),
+            'stand_level': _row(att, 2.0, att <= 2.0, f'final |roll|, |pitch| {att:.1f} deg')}
+
+
+def attitude_hold(s: Series, settle: float) -> dict:
+    w = _window(s, settle)
+    att = math.degrees(max(np.max(np.abs(s.roll[w])), np.max(np.abs(s.pitch[w]))))
+    moved = float(np.max(np.linalg.norm(s.xy[w] - s.xy[w][0], axis=1)))
+    return {'motion_attitude': _row(att, 3.0, att <= 3.0, f'|roll|, |pitch| up to {att:.1f} deg while the body '
+                                    f'moved up to {1e3 * moved:.0f} mm')}
+
+
+def utility_pull(s: Series, settle: float) -> dict:
+    """Steady pull within 10 % of the operator's reference; released dead-man: < 10 % within 0.5 s."""
+    legs = [i for i in s.true_t]
+    t = s.wrench_t
+    pull = -sum(np.interp(t, s.true_t[i], s.true[i][:, 0]) for i in legs)   # rope pulls back: feet push forward
+    order = -s.wrench[:, 0]
+    held = np.interp(t, s.body_t, s.deadman.astype(float)) > 0.5
+    steady = held & (t > t[held][0] + 2.0) if held.any() else held
+    if not steady.any():
+        return {'utility_pull': _row(math.inf, 0.1, False, 'dead-man never held for 2 s')}
+    rel = float(np.mean(np.abs(pull[steady] - order[steady])) / max(np.mean(np.abs(order[steady])), 1.0))
+    out = {'utility_pull': _row(rel, 0.10, rel <= 0.10, f'pull {np.mean(pull[steady]):.0f} N for a reference of '
+                                f'{np.mean(order[steady]):.0f} N')}
+    release = np.nonzero(held[:-1] & ~held[1:])[0]
+    if len(release):
+        t0 = t[release[0] + 1]
+        ref = np.mean(order[steady])
+        low = np.nonzero((t > t0) & (np.abs(order) < 0.1 * abs(ref)))[0]
+        dt = float(t[low[0]] - t0) if len(low) else math.inf
+        out['utility_release'] = _row(dt, 0.5, dt <= 0.5, f'force order below 10 % {dt:.2f} s after release')
+    return out
+
+
+METRICS = {'attitude_recovery': attitude_recovery, 'altitude_steps': altitude_steps, 'force_sum': force_sum,
+           'support_release': support_release, 'soft_soil': soft_soil, 'stand_up': stand_up,
+           'attitude_hold': attitude_hold, 'utility_pull': utility_pull}
+
+
+def evaluate(s: Series, names: list[str], settle: float) -> dict:
+    out = {}
+    for n in names:
+        out.update(METRICS[n](s, settle))
+    return out
+
+
+def plot(s: Series, out_dir: pathlib.Path, title: str = '') -> list[pathlib.Path]:
+    """Figs. 80-83 style PNGs: altitude, force order vs leg forces, attitude with torques, leg orders, est vs true."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        p = out_dir / name
+        fig.savefig(p, dpi=100)
+        plt.close(fig)
+        files.append(p)
+
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    ax[0].plot(s.t, s.altitude, label='altitude (truth)')
+    if len(s.body_t):
+        ax[0].step(s.body_t, s.altitude_ref, where='post', ls='--', label='reference')
+    ax[0].set_ylabel('altitude [m]')
+    ax[0].legend()
+    ax[0].set_title(f'{title} — Fig. 80: altitude and body force order')
+    if len(s.wrench_t):
+        ax[1].plot(s.wrench_t, s.wrench[:, 2], label='body force order F_z')
+    if s.leg_t:
+        t = s.wrench_t if len(s.wrench_t) else next(iter(s.leg_t.values()))
+        est = sum(np.interp(t, s.leg_t[i], s.leg_est[i][:, 2]) for i in s.leg_t)
+        ax[1].plot(t, est, label='sum of estimated leg forces')
+    ax[1].set_ylabel('force [N]')
+    ax[1].set_xlabel('time [s]')
+    ax[1].legend()
+    for a in ax:
+        a.grid(alpha=0.3)
+    save(fig, 'fig80_altitude_force.png')
+
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for a, name, x, k in ((ax[0], 'roll', s.roll, 3), (ax[1], 'pitch', s.pitch, 4)):
+        a.plot(s.t, np.degrees(x), label=f'{name} (truth) [deg]')
+        a.axhspan(-math.degrees(ATTITUDE_DEAD_ZONE), math.degrees(ATTITUDE_DEAD_ZONE), color='g', alpha=0.1)
+        if len(s.wrench_t):
+            b = a.twinx()
+            b.plot(s.wrench_t, s.wrench[:, k], 'r', alpha=0.5, label='correcting torque [N m]')
+            b.set_ylabel('torque order [N m]')
+        a.set_ylabel(f'{name} [deg]')
+        a.grid(alpha=0.3)
+    ax[0].set_title(f'{title} — Figs. 81-82: attitude and correcting torques')
+    ax[1].set_xlabel('time [s]')
+    save(fig, 'fig81_82_attitude.png')
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i in sorted(s.cmd_t):
+        ax.plot(s.cmd_t[i], s.cmd[i][:, 2], label=f'leg {i}')
+    ax.set_title(f'{title} — Fig. 83: vertical leg force orders')
+    ax.set_xlabel('time [s]')
+    ax.set_ylabel('F_z order [N]')
+    ax.legend(ncol=6, fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, 'fig83_leg_orders.png')
+
+    fig, axes = plt.subplots(3, 2, figsize=(10, 7), sharex=True)
+    for i, a in zip(range(1, 7), axes.T.ravel()):
+        if i in s.leg_t:
+            a.plot(s.leg_t[i], s.leg_est[i][:, 2], label='estimated (pressures)')
+        if i in s.true_t:
+            a.plot(s.true_t[i], s.true[i][:, 2], label='true (simulator)', alpha=0.7)
+        a.set_title(f'leg {i}', fontsize=9)
+        a.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    fig.suptitle(f'{title} — estimated vs true vertical foot forces [N]')
+    save(fig, 'estimated_vs_true.png')
+    return files

@@ -1,0 +1,185 @@
+"""Closed-loop runs: a simulator scenario plus a script of operator actions (``runs/*.yaml``).
+
+A run file names the simulator scenario, the duration, the body mode, timed
+events and a scripted joystick::
+
+    name: altitude_attitude
+    scenario: flat                 # mecant_sim scenario
+    duration: 16.0                 # [s] simulated
+    settle: 2.0                    # [s] at the start not counted by the metrics
+    mode: stand                    # stand | motion | utility (body/set_mode at t = 0)
+    events:                        # at sim time t:
+      - {t: 2.5, altitude: 0.66}                       # body/set_altitude
+      - {t: 7.5, push: {force: [0, 0, -5000], offset: [0, 1, 0], duration: 0.5}}   # sim/event PUSH
+      - {t: 3.0, release_support: 2}                   # sim/event RELEASE_SUPPORT
+      - {t: 3.0, soil: {patch: bog, value: 0.5}}       # sim/event SET_SOIL
+      - {t: 4.0, mode: motion}                         # body/set_mode
+    joy:                           # sensor_msgs/Joy held from t until the next entry, 20 Hz
+      - {t: 2.0, axes: [0.0, 0.5, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
+    metrics: [attitude_recovery]   # names in mecant_bringup.analysis.METRICS
+
+:class:`RunDriver` plays the script through the graph's ROS interfaces
+(services, ``/joy``), exactly what an operator's tools would do.
+"""
+from __future__ import annotations
+
+import math
+import pathlib
+from dataclasses import dataclass, field
+
+import yaml
+from rclpy.node import Node
+from sensor_msgs.msg import Joy
+
+from mecant_msgs.srv import SetAltitude, SetBodyMode, SimEvent
+
+__all__ = ['Run', 'RunError', 'load_run', 'available_runs', 'RunDriver', 'runs_dir']
+
+MODES = ('stand', 'motion', 'utility', 'walk')
+
+
+class RunError(ValueError):
+    """A run file is wrong; the message names the key."""
+
+
+@dataclass
+class Run:
+    name: str
+    scenario: str
+    duration: float
+    description: str = ''
+    settle: float = 2.0
+    mode: str = 'stand'
+    events: list[dict] = field(default_factory=list)
+    joy: list[dict] = field(default_factory=list)
+    metrics: list[str] = field(default_factory=list)
+
+
+def runs_dir() -> pathlib.Path:
+    here = pathlib.Path(__file__).resolve().parent.parent / 'runs'
+    if here.is_dir():
+        return here
+    from ament_index_python.packages import get_package_share_directory
+    return pathlib.Path(get_package_share_directory('mecant_bringup')) / 'runs'
+
+
+def available_runs() -> list[str]:
+    return sorted(p.stem for p in runs_dir().glob('*.yaml'))
+
+
+def _num(where, v, lo=-math.inf, hi=math.inf) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
+        raise RunError(f'{where}: {v!r} is not a number in [{lo:g}, {hi:g}]')
+    return float(v)
+
+
+EVENT_KEYS = ('altitude', 'push', 'release_support', 'soil', 'mode')
+
+
+def parse_run(d: dict, source: str = '<run>') -> Run:
+    if not isinstance(d, dict):
+        raise RunError(f'{source}: expected a mapping')
+    allowed = ('name', 'description', 'scenario', 'duration', 'settle', 'mode', 'events', 'joy', 'metrics')
+    for k in d:
+        if k not in allowed:
+            raise RunError(f'{k}: unknown key (allowed: {", ".join(allowed)})')
+    for k in ('name', 'scenario'):
+        if not isinstance(d.get(k), str) or not d[k]:
+            raise RunError(f'{k}: a run needs a {k}')
+    run = Run(d['name'], d['scenario'], _num('duration', d.get('duration'), 0.1, 3600.0),
+              str(d.get('description', '')), _num('settle', d.get('settle', 2.0), 0.0, 60.0),
+              d.get('mode', 'stand'))
+    if run.mode not in MODES:
+        raise RunError(f'mode: {run.mode!r} is not one of {", ".join(MODES)}')
+    for i, e in enumerate(d.get('events', []) or []):
+        keys = [k for k in e if k != 't']
+        if len(keys) != 1 or keys[0] not in EVENT_KEYS:
+            raise RunError(f'events[{i}]: needs t and one of {", ".join(EVENT_KEYS)}, got {sorted(e)}')
+        _num(f'events[{i}].t', e.get('t'), 0.0, run.duration)
+        if keys[0] == 'mode' and e['mode'] not in MODES:
+            raise RunError(f'events[{i}].mode: {e["mode"]!r} is not one of {", ".join(MODES)}')
+        run.events.append(dict(e))
+    for i, j in enumerate(d.get('joy', []) or []):
+        _num(f'joy[{i}].t', j.get('t'), 0.0, run.duration)
+        for k in ('axes', 'buttons'):
+            if not isinstance(j.get(k), list):
+                raise RunError(f'joy[{i}].{k}: expected a list')
+        run.joy.append(dict(j))
+    from .analysis import METRICS
+    for m in d.get('metrics', []) or []:
+        if m not in METRICS:
+            raise RunError(f'metrics: {m!r} is not one of {", ".join(METRICS)}')
+        run.metrics.append(m)
+    run.events.sort(key=lambda e: e['t'])
+    run.joy.sort(key=lambda j: j['t'])
+    return run
+
+
+def load_run(name_or_path: str) -> Run:
+    path = pathlib.Path(name_or_path)
+    if path.suffix != '.yaml':
+        path = runs_dir() / f'{name_or_path}.yaml'
+    if not path.exists():
+        raise RunError(f'run: {name_or_path!r} not found (available: {", ".join(available_runs())})')
+    return parse_run(yaml.safe_load(path.read_text()), str(path))
+
+
+class RunDriver:
+    """Plays a :class:`Run`'s events and joystick script through ROS from a helper node."""
+
+    def __init__(self, node: Node, run: Run):
+        self.node, self.run = node, run
+        self.pending = list(run.events)
+        self.joy_script = list(run.joy)
+        self.joy_current = None
+        self.joy_pub = node.create_publisher(Joy, 'joy', 10)
+        self.cli_alt = node.create_client(SetAltitude, 'body/set_altitude')
+        self.cli_mode = node.create_client(SetBodyMode, 'body/set_mode')
+        self.cli_event = node.create_client(SimEvent, 'sim/event')
+        self.log: list[str] = []
+        self._last_joy = -math.inf
+        self._started = False
+
+    def _answered(self, what):
+        def done(fut):
+            res = fut.result()
+            self.log.append(f'{what}: {"ok" if res.success else "refused"} {res.message}'.strip())
+        return done
+
+    def _call(self, client, request, what):
+        client.call_async(request).add_done_callback(self._answered(what))
+
+    def tick(self, t: float) -> None:
+        """Fire what is due at sim time ``t``; publish the scripted joystick at 20 Hz."""
+        if not self._started and self.run.mode != 'stand':
+            self._call(self.cli_mode, SetBodyMode.Request(mode=MODES.index(self.run.mode)), f'mode {self.run.mode}')
+        self._started = True
+        while self.pending and self.pending[0]['t'] <= t + 1e-9:
+            self._fire(self.pending.pop(0))
+        while self.joy_script and self.joy_script[0]['t'] <= t + 1e-9:
+            self.joy_current = self.joy_script.pop(0)
+        if self.joy_current is not None and t - self._last_joy >= 0.05 - 1e-9:
+            m = Joy(axes=[float(a) for a in self.joy_current['axes']],
+                    buttons=[int(b) for b in self.joy_current['buttons']])
+            m.header.stamp = self.node.get_clock().now().to_msg()
+            self.joy_pub.publish(m)
+            self._last_joy = t
+
+    def _fire(self, e: dict) -> None:
+        t = e['t']
+        if 'altitude' in e:
+            self._call(self.cli_alt, SetAltitude.Request(altitude=float(e['altitude'])), f't={t:g} altitude')
+        elif 'mode' in e:
+            self._call(self.cli_mode, SetBodyMode.Request(mode=MODES.index(e['mode'])), f't={t:g} mode')
+        elif 'release_support' in e:
+            self._call(self.cli_event, SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT,
+                                                        leg_id=int(e['release_support'])), f't={t:g} release')
+        elif 'soil' in e:
+            self._call(self.cli_event, SimEvent.Request(event=SimEvent.Request.SET_SOIL, patch=e['soil']['patch'],
+                                                        value=float(e['soil']['value'])), f't={t:g} soil')
+        elif 'push' in e:
+            p = e['push']
+            req = SimEvent.Request(event=SimEvent.Request.PUSH, duration=float(p['duration']))
+            req.force.x, req.force.y, req.force.z = (float(v) for v in p['force'])
+            req.offset.x, req.offset.y, req.offset.z = (float(v) for v in p.get('offset', [0, 0, 0]))
+            self._call(self.cli_event, req, f't={t:g} push')
