@@ -21,7 +21,7 @@ from rclpy.experimental import EventsExecutor
 
 from mecant_leg_ctrl import params as P
 from mecant_sim.hydraulics import HydraulicModel
-from mecant_sim.node import SimulatorNode, _time_msg
+from mecant_sim.node import SimulatorNode, _time_msg, spin_until
 from mecant_sim.simulation import Simulation
 
 
@@ -60,7 +60,7 @@ def main():
     from rosgraph_msgs.msg import Clock
     clock = per_sim_second(lambda: node.clock_pub.publish(Clock(clock=stamp)), int(round(d / p['sim.clock_period'])), d)
     t0 = time.perf_counter()
-    executor.spin_until_future_complete(node.start(d, real_time_factor=0.0))
+    spin_until(executor, node.start(d, real_time_factor=0.0))
     wall = time.perf_counter() - t0
     node.destroy_node()
     executor.shutdown()

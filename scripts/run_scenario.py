@@ -61,7 +61,8 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     sim_time = ['-p', 'use_sim_time:=true']
     cmds = [['mecant_sim', '--ros-args', '-p', f'scenario:={run.scenario}', '-p', f'seed:={args.seed}',
              '-p', 'lockstep:=true', '-p', f'real_time_factor:={1.0 if args.realtime else 0.0}',
-             '-p', f'duration:={args.duration + 0.5}', '-p', f'gui:={str(args.gui).lower()}']]
+             '-p', f'duration:={args.duration + 0.5}', '-p', f'gui:={str(args.gui).lower()}',
+             '-p', 'sim.clock_period:=0.002']]   # 500 Hz /clock: each process pays for every tick
     cmds += [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *sim_time] for i in range(1, 7)]
     cmds += [['body_controller', '--ros-args', *sim_time]]
     procs = [subprocess.Popen(c, env=env) for c in cmds[1:]]   # controllers first: the sim waits for them

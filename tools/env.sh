@@ -13,6 +13,11 @@ else
 fi
 export VIRTUAL_ENV="$_venv"
 export PATH="$_venv/bin:$PATH"
+# the nodes' console scripts sit where `ros2 run` looks for them (lib/<package>/)
+for _d in "$_venv"/lib/mecant_*; do
+  [ -d "$_d" ] && PATH="$_d:$PATH"
+done
+unset _d
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 if [ -f "$_repo/install/setup.bash" ]; then
   # shellcheck disable=SC1091

@@ -21,6 +21,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
+from mecant_leg_ctrl.node import make_executor
 from mecant_leg_ctrl.ros_params import declare_machine_parameters
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import SetAltitude, SetBodyMode, SetDistributionMethod
@@ -242,7 +243,7 @@ def main(args=None) -> None:
     node = None
     try:
         node = BodyControllerNode()
-        rclpy.spin(node)
+        rclpy.spin(node, executor=make_executor(node))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

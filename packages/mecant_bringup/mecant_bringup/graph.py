@@ -24,7 +24,7 @@ from rclpy.parameter import Parameter
 
 from mecant_body_ctrl.node import BodyControllerNode
 from mecant_leg_ctrl.node import LegControllerNode
-from mecant_sim.node import SimulatorNode
+from mecant_sim.node import SimulatorNode, spin_until
 
 __all__ = ['MachineGraph']
 
@@ -82,7 +82,7 @@ class MachineGraph:
                 next_tick[0] = t + tick_period
         self.sim.on_sample = sample
         try:
-            self.executor.spin_until_future_complete(self.sim.start(duration, real_time_factor))
+            spin_until(self.executor, self.sim.start(duration, real_time_factor))
         finally:
             self.sim.on_sample = None
         return time.monotonic() - start

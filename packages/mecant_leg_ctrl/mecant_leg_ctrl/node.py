@@ -128,16 +128,25 @@ class LegControllerNode(Node):
         self.diag_pub.publish(arr)
 
 
+def make_executor(node: Node):
+    """EventsExecutor (about 4x cheaper per message) on wall time; the SingleThreadedExecutor under
+    ``use_sim_time``: rclpy's EventsExecutor spins at 100 % CPU while no /clock has arrived."""
+    if node.get_parameter('use_sim_time').value:
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
 def main(args=None) -> None:
     """Run one leg (``--ros-args -p leg_id:=N``) or, with ``--all``, all six in one process."""
     argv = sys.argv if args is None else args
     all_legs = '--all' in argv
     rclpy.init(args=[a for a in argv if a != '--all'])
-    from rclpy.experimental import EventsExecutor
-    executor = EventsExecutor()
     nodes = []
     try:
         nodes = [LegControllerNode(i) for i in range(1, 7)] if all_legs else [LegControllerNode()]
+        executor = make_executor(nodes[0])
         for n in nodes:
             executor.add_node(n)
         executor.spin()

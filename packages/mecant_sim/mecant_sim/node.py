@@ -284,6 +284,13 @@ class SimulatorNode(Node):
         super().destroy_node()
 
 
+def spin_until(executor, future: Future) -> None:
+    """Serve callbacks until ``future`` is done (rclpy's EventsExecutor can hang in
+    ``spin_until_future_complete`` without a timeout, so it is called in 1 s slices)."""
+    while not future.done() and executor.context.ok():
+        executor.spin_until_future_complete(future, timeout_sec=1.0)
+
+
 def main(args=None) -> None:
     """``mecant_sim [--gui] [--ros-args ...]``; headless unless ``--gui``."""
     argv = list(sys.argv if args is None else args)
@@ -300,7 +307,7 @@ def main(args=None) -> None:
             description='stop after this much simulated time [s] (0 = run until stopped)', read_only=True)).value
         executor = EventsExecutor()
         executor.add_node(node)
-        executor.spin_until_future_complete(node.start(duration or math.inf, rtf))
+        spin_until(executor, node.start(duration or math.inf, rtf))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""Real-time factor, CPU per node and sensor-to-valve latency of the whole graph (issue: closed loop).
+
+    python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--processes]
+
+In one process (default) the graph runs in lockstep as fast as it goes; the
+CPU of each node is the time spent in its callbacks. With ``--processes``
+each node is an OS process (the simulator paced to real time, lockstep on)
+and CPU is read from /proc. Latency: wall time from a sensor sample leaving
+the simulator to the arrival of the first valve command computed after it.
+The last line is ``real-time factor: X``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+
+
+def wrap_callbacks(node, bucket: dict):
+    """Accumulate the wall time of every callback of ``node`` into ``bucket[node name]``."""
+    name = node.get_name()
+    bucket.setdefault(name, 0.0)
+
+    def timed(fn):
+        def inner(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                bucket[name] += time.perf_counter() - t0
+        return inner
+    for entity in [*node.subscriptions, *node.timers, *node.services]:
+        entity.callback = timed(entity.callback)
+
+
+def in_process(args):
+    from mecant_bringup.graph import MachineGraph
+    cpu: dict[str, float] = {}
+    lat: list[float] = []
+    with MachineGraph(args.scenario) as g:
+        sim = g.sim
+        published: list[tuple[float, float]] = []       # (sim time, wall) of sensor samples
+        orig_pub, orig_valve = sim.publish_sensors, sim._on_valve
+
+        def pub(stamp):
+            published.append((sim.sim.t, time.perf_counter()))
+            return orig_pub(stamp)
+
+        def valve(leg, m):
+            st = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+            for t_pub, wall in reversed(published[-20:]):
+                if t_pub <= st + 1e-9:
+                    lat.append(time.perf_counter() - wall)
+                    break
+            return orig_valve(leg, m)
+        sim.publish_sensors = pub
+        for s in sim.subscriptions:
+            if 'valve_command' in s.topic_name:
+                leg = int(s.topic_name.split('_')[1].split('/')[0])
+                s.callback = (lambda m, leg=leg: valve(leg, m))
+        for n in g.nodes:
+            wrap_callbacks(n, cpu)
+        orig_tick = sim.tick
+
+        def tick():                                      # the physics stepper's timer is created later
+            t0 = time.perf_counter()
+            orig_tick()
+            cpu['mecant_sim'] += time.perf_counter() - t0
+        sim.tick = tick
+        g.run(1.0)                                       # warm-up (JIT, discovery)
+        for k in cpu:
+            cpu[k] = 0.0
+        lat.clear()
+        wall = g.run(args.seconds)
+    return wall, cpu, lat
+
+
+def proc_cpu(pid: int) -> float:
+    with open(f'/proc/{pid}/stat') as f:
+        fields = f.read().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def multi_process(args):
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from rclpy.qos import qos_profile_sensor_data
+
+    from mecant_msgs.msg import LegSensors, ValveCommand
+    domain = 120 + os.getpid() % 80
+    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    st = ['-p', 'use_sim_time:=true']
+    names = [f'leg_{i}' for i in range(1, 7)] + ['body', 'sim']
+    cmds = [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *st] for i in range(1, 7)]
+    cmds += [['body_controller', '--ros-args', *st]]
+    cmds += [['mecant_sim', '--ros-args', '-p', f'scenario:={args.scenario}', '-p', 'lockstep:=true',
+              '-p', 'real_time_factor:=1.0', '-p', f'duration:={args.seconds + 3.0}', '-p', 'sim.clock_period:=0.002']]
+    procs = [subprocess.Popen(c, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in cmds[:-1]]
+    time.sleep(2.0)
+    procs.append(subprocess.Popen(cmds[-1], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    rclpy.init()
+    node = Node('bench_probe', parameter_overrides=[Parameter('use_sim_time', value=True)])
+    sent: dict[float, float] = {}
+    lat: list[float] = []
+    node.create_subscription(LegSensors, 'leg_1/sensors', lambda m: sent.setdefault(
+        m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, time.perf_counter()), qos_profile_sensor_data)
+
+    def on_valve(m):
+        stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+        earlier = [t for t in sent if t <= stamp + 1e-9]
+        if earlier:
+            lat.append(time.perf_counter() - sent[max(earlier)])
+    node.create_subscription(ValveCommand, 'leg_1/valve_command', on_valve, 10)
+    clock = lambda: node.get_clock().now().nanoseconds * 1e-9  # noqa: E731
+    try:
+        deadline = time.monotonic() + 60
+        while clock() < 2.0 and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        cpu0 = {n: proc_cpu(p.pid) for n, p in zip(names, procs)}
+        lat.clear()
+        t0, w0 = clock(), time.monotonic()
+        while clock() < t0 + args.seconds and time.monotonic() < w0 + 4 * args.seconds + 30:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        sim_s, wall = clock() - t0, time.monotonic() - w0
+        cpu = {n: proc_cpu(p.pid) - cpu0[n] for n, p in zip(names, procs)}
+    finally:
+        for p in procs:
+            p.send_signal(signal.SIGINT)
+        for p in procs:
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return wall * args.seconds / max(sim_s, 1e-9), cpu, lat
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--seconds', type=float, default=10.0)
+    ap.add_argument('--scenario', default='flat')
+    ap.add_argument('--processes', action='store_true')
+    args = ap.parse_args()
+    wall, cpu, lat = (multi_process if args.processes else in_process)(args)
+    mode = 'one OS process per node, paced to real time' if args.processes else 'one process, lockstep, unpaced'
+    print(f'whole graph, {mode}: {args.seconds:g} s simulated in {wall:.2f} s wall')
+    print('CPU per node [s of CPU per simulated second]:')
+    for name, c in sorted(cpu.items(), key=lambda kv: -kv[1]):
+        print(f'  {name:22s} {c / args.seconds:6.3f}')
+    if lat:
+        lat_ms = np.array(lat) * 1e3
+        print(f'sensor sample -> valve command latency: median {np.median(lat_ms):.1f} ms, '
+              f'p95 {np.percentile(lat_ms, 95):.1f} ms (wall; {len(lat_ms)} commands)')
+    print(f'real-time factor: {args.seconds / wall:.2f}')
+
+
+if __name__ == '__main__':
+    main()

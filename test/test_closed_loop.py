@@ -1,0 +1,48 @@
+"""The whole graph in one process on closed-loop runs; metrics read back from the recorded bag."""
+import numpy as np
+import pytest
+
+from mecant_bringup import analysis as A
+from mecant_bringup.graph import MachineGraph
+from mecant_bringup.recorder import BagRecorder
+from mecant_bringup.runs import RunDriver, load_run
+from mecant_leg_ctrl import params
+
+P = params.load()
+SHARE = P['machine.mass'] * P['machine.gravity'] / 6
+
+
+def run_and_record(name, tmp_path, duration=None):
+    run = load_run(name)
+    bag = tmp_path / name
+    with MachineGraph(run.scenario, domain_id=None) as g:
+        helper = g.helper('driver')
+        driver = RunDriver(helper, run)
+        rec = BagRecorder(helper, bag)
+        g.run(duration or run.duration, on_tick=driver.tick, tick_period=0.01)
+        rec.close()
+    return run, A.read_bag(bag), driver.log
+
+
+def test_soft_soil_stand_keeps_level_while_a_foot_sinks(tmp_path):
+    run, s, log = run_and_record('soft_soil_stand', tmp_path)
+    assert any('soil' in line and 'ok' in line for line in log)
+    results = A.evaluate(s, run.metrics, run.settle)
+    assert results['soil_sinkage'][2], results['soil_sinkage'][3]     # a foot sank >= 50 mm
+    assert results['soil_attitude'][2], results['soil_attitude'][3]   # |roll|, |pitch| <= 2 deg
+    # the bag holds the truth topics under their names, and every leg's state and command
+    for topic in ('/sim/truth/odom', '/sim/truth/sinkage', '/sim/truth/leg_1/foot_force', '/leg_6/state',
+                  '/leg_6/command', '/body/wrench_reference', '/clock', '/imu'):
+        assert s.topics.get(topic, 0) > 0, topic
+
+
+def test_support_release_foot_follows_the_ground_down_and_carries_again(tmp_path):
+    run, s, log = run_and_record('support_release', tmp_path, duration=6.0)
+    assert any("released support 'fork'" in line for line in log), log
+    t, fz = s.true_t[2], s.true[2][:, 2]
+    assert np.mean(fz[(t > 2.5) & (t < 3.0)]) > 0.5 * SHARE          # standing on the fork
+    late = (t > 4.5)
+    assert np.mean(fz[late]) > 0.5 * SHARE                              # force control found the floor
+    after = s.t > 3.0
+    assert np.degrees(np.max(np.abs(s.roll[after]))) < 6.0
+    assert np.degrees(np.max(np.abs(s.pitch[after]))) < 6.0
