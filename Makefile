@@ -1,7 +1,7 @@
 # The two commands of README.md. Both set up first (tools/setup.sh is
 # idempotent: a second run only checks stamps).
 SHELL := /bin/bash
-SCENARIO ?= altitude_attitude
+SCENARIO ?= soft_soil_stand
 ARGS ?=
 PYTEST_ARGS ?=
 

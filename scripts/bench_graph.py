@@ -101,7 +101,7 @@ def multi_process(args):
     cmds = [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *st] for i in range(1, 7)]
     cmds += [['body_controller', '--ros-args', *st]]
     cmds += [['mecant_sim', '--ros-args', '-p', f'scenario:={args.scenario}', '-p', 'lockstep:=true',
-              '-p', 'real_time_factor:=1.0', '-p', f'duration:={args.seconds + 3.0}', '-p', 'sim.clock_period:=0.002']]
+              '-p', 'real_time_factor:=1.0', '-p', f'duration:={args.seconds + 3.0}', '-p', 'sim.clock_period:=0.005']]
     procs = [subprocess.Popen(c, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in cmds[:-1]]
     time.sleep(2.0)
     procs.append(subprocess.Popen(cmds[-1], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))

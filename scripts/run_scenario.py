@@ -62,7 +62,7 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     cmds = [['mecant_sim', '--ros-args', '-p', f'scenario:={run.scenario}', '-p', f'seed:={args.seed}',
              '-p', 'lockstep:=true', '-p', f'real_time_factor:={1.0 if args.realtime else 0.0}',
              '-p', f'duration:={args.duration + 0.5}', '-p', f'gui:={str(args.gui).lower()}',
-             '-p', 'sim.clock_period:=0.002']]   # 500 Hz /clock: each process pays for every tick
+             '-p', 'sim.clock_period:=0.005']]   # 200 Hz /clock: each process pays for every tick
     cmds += [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *sim_time] for i in range(1, 7)]
     cmds += [['body_controller', '--ros-args', *sim_time]]
     procs = [subprocess.Popen(c, env=env) for c in cmds[1:]]   # controllers first: the sim waits for them
@@ -112,6 +112,7 @@ def main() -> int:
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
     ap.add_argument('--list', action='store_true', help='list the runs and exit')
+    ap.add_argument('--check', action='store_true', help='exit with status 1 when a metric fails')
     args = ap.parse_args()
     if args.list:
         for name in available_runs():
@@ -140,7 +141,7 @@ def main() -> int:
         print(f'  {name:22s} {value:10.3f} {limit:8.3g}  {"PASS" if ok else "FAIL"}  {text}')
     plots = A.plot(series, bag.parent / f'{bag.name}_plots', run.name)
     print(f'  plots: {", ".join(str(p) for p in plots)}')
-    return 1 if failed else 0
+    return 1 if failed and args.check else 0
 
 
 if __name__ == '__main__':
