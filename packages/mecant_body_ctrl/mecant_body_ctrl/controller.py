@@ -63,6 +63,7 @@ class BodyOutput:
     held: bool = False                         # distribution failed: last safe forces held
     messages: list[str] = field(default_factory=list)
     positions: dict[int, np.ndarray] = field(default_factory=dict)   # decomposed mode: foot targets, body frame
+    search: list[int] = field(default_factory=list)   # healthy legs without contact: force-controlled down (5.3.5)
 
 
 class BodyController:
@@ -178,6 +179,11 @@ class BodyController:
     # --- the cycle -------------------------------------------------------------
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
+        out = self._step(t, legs, roll, pitch, gyro, op)
+        out.search = self.searching(t, legs, out.support)
+        return out
+
+    def _step(self, t, legs, roll, pitch, gyro, op) -> BodyOutput:
         t0 = time.perf_counter()
         for name, v in (('roll', roll), ('pitch', pitch)):
             if not np.isfinite(v) or abs(v) > 0.8:
@@ -284,6 +290,12 @@ class BodyController:
             self._attitude = self._attitude + np.asarray(gyro[:2]) * dt
             self._attitude += min(1.0, dt / tau) * (meas - self._attitude)
         return float(self._attitude[0]), float(self._attitude[1])
+
+    def searching(self, t: float, legs: dict[int, LegInput], support: list[int]) -> list[int]:
+        """Fresh, healthy legs without ground contact: sent down under a small force (5.3.5, Figs. 60-63)."""
+        timeout = self.p['body_control.stale_leg_timeout']
+        return sorted(i for i, leg in legs.items() if i not in support and t - leg.stamp <= timeout
+                      and leg.fault not in SENSOR_FAULTS and not leg.contact)
 
     def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float) -> None:
         """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.

@@ -170,6 +170,11 @@ class BodyControllerNode(Node):
                                      z=float(out.positions[i][2]))
             cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
             self.cmd_pubs[i].publish(cmd)
+        search = self.core.p['body_control.ground_search_force']
+        for i in out.search:                 # legs in the air: force control takes them down to the ground
+            cmd = LegCommand(leg_id=i, mode=LegCommand.MODE_SUPPORT, force=Vector3(x=0.0, y=0.0, z=search))
+            cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
+            self.cmd_pubs[i].publish(cmd)
         self._publish_outputs(stamp, out)
         level = DiagnosticStatus.OK if out.feasibility.feasible and not out.held else DiagnosticStatus.WARN
         self._diagnose(t, level, '; '.join(out.messages) or 'ok', out)

@@ -46,6 +46,8 @@ class OfflineMachine:
             return
         out = self.body.step(t, legs, imu.roll, imu.pitch, imu.rate, self.operator)
         self.out = out
+        for i in out.search:
+            self.commands[i] = Command(t, i, MODE_SUPPORT, np.array([0.0, 0.0, self.p['body_control.ground_search_force']]))
         for i, f in out.forces.items():
             if self.body.leg_mode == 'decomposed' and i in out.positions:
                 self.commands[i] = Command(t, i, MODE_DECOMPOSED, np.asarray(f, float), out.positions[i])

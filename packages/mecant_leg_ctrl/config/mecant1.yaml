@@ -132,6 +132,7 @@
       rules_attitude_6: [0.0087, 4000.0, 4000.0, 0.0, 0.75, 0.015, 0.02, 1500.0, 3.0, 2.0, 0.15, 2.0, 150000.0, 3.0]
       rules_attitude_5: [0.0087, 4200.0, 4200.0, 0.0, 0.75, 0.015, 0.02, 1600.0, 3.0, 2.0, 0.15, 2.0, 160000.0, 3.0]
       rules_attitude_4: [0.0087, 4500.0, 4500.0, 0.0, 0.75, 0.015, 0.02, 1800.0, 3.0, 2.0, 0.15, 2.0, 170000.0, 3.0]
+      ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
       altitude_damping: 8000.0    # [N/(m/s)] rate damping of the altitude, added to the rules (0: the rules alone). est.
       attitude_damping: 8000.0    # [N m/(rad/s)] rate damping of roll and pitch from the gyro, added to the rules (0: the rules alone, 4.1.3). est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)

@@ -142,6 +142,7 @@ SCHEMA: dict[str, Spec] = {
     'body_control.rules_attitude_6': _l('rule controller parameters, attitude, 6 legs (4.1.3)', 14, -1e6, 1e6),
     'body_control.rules_attitude_5': _l('rule controller parameters, attitude, 5 legs (4.1.3)', 14, -1e6, 1e6),
     'body_control.rules_attitude_4': _l('rule controller parameters, attitude, 4 legs (4.1.3)', 14, -1e6, 1e6),
+    'body_control.ground_search_force': _f('foot force ordered to legs without contact [N] (5.3.5)', 0.0, 5e3),
     'body_control.altitude_damping': _f('altitude rate damping added to the rule force [N s/m]', 0.0, 1e6,
                                         read_only=False),
     'body_control.attitude_damping': _f('roll/pitch rate damping added to the rule torques [N m s/rad]', 0.0, 1e6,
