@@ -46,3 +46,11 @@ def test_support_release_foot_follows_the_ground_down_and_carries_again(tmp_path
     after = s.t > 3.0
     assert np.degrees(np.max(np.abs(s.roll[after]))) < 6.0
     assert np.degrees(np.max(np.abs(s.pitch[after]))) < 6.0
+
+
+def test_stand_up_from_the_belly_to_the_nominal_altitude_level(tmp_path):
+    run, s, log = run_and_record('stand_up', tmp_path)
+    results = A.evaluate(s, run.metrics, run.settle)
+    assert s.altitude[0] < 0.45                                          # started on the belly
+    assert results['stand_altitude'][2], results['stand_altitude'][3]   # within 30 mm of 0.61 m
+    assert results['stand_level'][2], results['stand_level'][3]
