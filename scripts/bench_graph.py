@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
-import subprocess
 import time
 
 import numpy as np
@@ -92,19 +90,11 @@ def multi_process(args):
     from rclpy.parameter import Parameter
     from rclpy.qos import qos_profile_sensor_data
 
+    from mecant_bringup.processes import start_graph, stop_graph
     from mecant_msgs.msg import LegSensors, ValveCommand
-    domain = 120 + os.getpid() % 80
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    st = ['-p', 'use_sim_time:=true']
-    names = [f'leg_{i}' for i in range(1, 7)] + ['body', 'sim']
-    cmds = [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *st] for i in range(1, 7)]
-    cmds += [['body_controller', '--ros-args', *st]]
-    cmds += [['mecant_sim', '--ros-args', '-p', f'scenario:={args.scenario}', '-p', 'lockstep:=true',
-              '-p', 'real_time_factor:=1.0', '-p', f'duration:={args.seconds + 3.0}', '-p', 'sim.clock_period:=0.005']]
-    procs = [subprocess.Popen(c, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for c in cmds[:-1]]
-    time.sleep(2.0)
-    procs.append(subprocess.Popen(cmds[-1], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    procs, _ = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=1.0, quiet=True)
+    names = list(procs)
+    procs = list(procs.values())
     rclpy.init()
     node = Node('bench_probe', parameter_overrides=[Parameter('use_sim_time', value=True)])
     sent: dict[float, float] = {}
@@ -131,13 +121,7 @@ def multi_process(args):
         sim_s, wall = clock() - t0, time.monotonic() - w0
         cpu = {n: proc_cpu(p.pid) - cpu0[n] for n, p in zip(names, procs)}
     finally:
-        for p in procs:
-            p.send_signal(signal.SIGINT)
-        for p in procs:
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop_graph(dict(zip(names, procs)))
         node.destroy_node()
         rclpy.try_shutdown()
     return wall * args.seconds / max(sim_s, 1e-9), cpu, lat

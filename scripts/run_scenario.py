@@ -13,10 +13,7 @@ real time, in lockstep); ``--processes`` starts one OS process per node.
 from __future__ import annotations
 
 import argparse
-import os
 import pathlib
-import signal
-import subprocess
 import sys
 import time
 
@@ -24,6 +21,7 @@ import rclpy
 
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import MachineGraph
+from mecant_bringup.processes import start_graph, stop_graph
 from mecant_bringup.recorder import BagRecorder
 from mecant_bringup.runs import RunDriver, RunError, available_runs, load_run
 
@@ -55,19 +53,8 @@ def in_process(run, args, bag: pathlib.Path) -> float:
 
 def multi_process(run, args, bag: pathlib.Path) -> float:
     """One OS process per node on an isolated DDS domain; this process drives and records."""
-    domain = 100 + os.getpid() % 100
-    env = dict(os.environ, ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    sim_time = ['-p', 'use_sim_time:=true']
-    cmds = [['mecant_sim', '--ros-args', '-p', f'scenario:={run.scenario}', '-p', f'seed:={args.seed}',
-             '-p', 'lockstep:=true', '-p', f'real_time_factor:={1.0 if args.realtime else 0.0}',
-             '-p', f'duration:={args.duration + 0.5}', '-p', f'gui:={str(args.gui).lower()}',
-             '-p', 'sim.clock_period:=0.005']]   # 200 Hz /clock: each process pays for every tick
-    cmds += [['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *sim_time] for i in range(1, 7)]
-    cmds += [['body_controller', '--ros-args', *sim_time]]
-    procs = [subprocess.Popen(c, env=env) for c in cmds[1:]]   # controllers first: the sim waits for them
-    time.sleep(1.0)
-    procs.insert(0, subprocess.Popen(cmds[0], env=env))
+    procs, _ = start_graph(run.scenario, args.duration + 0.5, seed=args.seed,
+                           real_time_factor=1.0 if args.realtime else 0.0, gui=args.gui)
     rclpy.init()
     from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
@@ -80,19 +67,12 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     node.create_timer(0.01, lambda: (driver.tick(now(node)), progress(now(node), args.duration)))
     start = time.monotonic()
     try:
-        while now(node) < args.duration and procs[0].poll() is None:
+        while now(node) < args.duration and procs['sim'].poll() is None:
             ex.spin_once(timeout_sec=0.1)
     finally:
         wall = time.monotonic() - start
         recorder.close()
-        for p in procs:
-            if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-        for p in procs:
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop_graph(procs)
         node.destroy_node()
         rclpy.try_shutdown()
     return wall

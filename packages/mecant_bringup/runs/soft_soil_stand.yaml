@@ -6,5 +6,5 @@ scenario: soft_soil
 duration: 8.0
 settle: 2.0
 events:
-  - {t: 3.0, soil: {patch: bog, value: 0.5}}
+  - {t: 3.0, soil: {patch: bog, value: 0.8}}   # the bog gives way a little more
 metrics: [soft_soil]
