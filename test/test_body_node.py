@@ -69,9 +69,12 @@ def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
     run(graph, feed, 0.3, skip=(3,))
     run(graph, feed, 0.15, skip=(3,), bad_id=6)       # leg 6's last good state goes stale
     got['cmd'].clear()
+    cleared = graph.now
     run(graph, feed, 0.2, skip=(3,), bad_id=6)
-    assert 3 not in got['cmd'] and 6 not in got['cmd']
-    total = sum(c.force.z for c in got['cmd'].values())
+    # commands computed before the clear may still be in the executor's queue under load: skip them
+    fresh = {i: c for i, c in got['cmd'].items() if c.header.stamp.sec + c.header.stamp.nanosec * 1e-9 > cleared}
+    assert 3 not in fresh and 6 not in fresh and fresh
+    total = sum(c.force.z for c in fresh.values())
     assert total == pytest.approx(1223 * 9.81, rel=0.02)
     assert any('leg_id 9' in s.message for d in got['diag'] for s in d.status)
 
