@@ -18,7 +18,6 @@ import matplotlib
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 from mecant_leg_ctrl import params as P  # noqa: E402
 from mecant_sim import experiments as E  # noqa: E402

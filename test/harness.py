@@ -24,7 +24,6 @@ import time
 from typing import Callable, Iterable
 
 import rclpy
-from rclpy.clock import ClockType
 from rclpy.context import Context
 from rclpy.experimental import EventsExecutor
 from rclpy.executors import SingleThreadedExecutor

@@ -1,6 +1,5 @@
 """The whole graph in one process on closed-loop runs; metrics read back from the recorded bag."""
 import numpy as np
-import pytest
 
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import MachineGraph

@@ -1,5 +1,4 @@
 """The machine parameter file: loads, and every bad value is refused by name."""
-import pathlib
 
 import pytest
 import yaml

@@ -33,7 +33,6 @@ def test_fig67_68_friction_feedforward_cuts_the_mean_error_by_a_fifth():
 
 def test_fig60_63_leg_in_the_air_moves_down_with_its_integral_clamped_then_settles():
     r = E.leg_in_air(P)
-    before = r['servo_t'] < r['contact_time'] - 0.05
     limit = P['leg_control.pi_integral_limit']
     u_max = limit + P['leg_control.pi_p_gain'] * 3300.0
     assert r['u'].max() <= u_max + 0.01                 # integral clamped: no wind-up to 5 V

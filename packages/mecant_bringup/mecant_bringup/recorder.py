@@ -21,7 +21,6 @@ counted per topic in :attr:`lost`.
 """
 from __future__ import annotations
 
-import importlib  # noqa: F401 - used by get_message
 import pathlib
 import struct
 import time

@@ -1,6 +1,4 @@
 """Run files, joystick sources and the bag metrics on synthetic data."""
-import math
-import struct
 
 import numpy as np
 import pytest

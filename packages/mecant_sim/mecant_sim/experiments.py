@@ -204,10 +204,9 @@ def compare_controllers(p: dict, steps=((1000.0, 3000.0), (3000.0, 1000.0), (200
     """The four controllers of 5.3 on the same steps (5.3.5): mean metrics of the true force."""
     table = {}
     for kind in kinds:
-        rows = [fig65_step(p, kind, a, b, feedforward=False)['truth'] for a, b in steps]
-        table[kind] = {k: float(np.mean([r[k] for r in rows])) for k in rows[0]}
-        est = [fig65_step(p, kind, a, b, feedforward=False) for a, b in steps]
-        table[kind]['index'] = float(np.mean([performance_index(e['servo_est'] - e['servo_ref']) for e in est]))
+        runs = [fig65_step(p, kind, a, b, feedforward=False) for a, b in steps]
+        table[kind] = {k: float(np.mean([r['truth'][k] for r in runs])) for k in runs[0]['truth']}
+        table[kind]['index'] = float(np.mean([performance_index(r['servo_est'] - r['servo_ref']) for r in runs]))
     return table
 
 

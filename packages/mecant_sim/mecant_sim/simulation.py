@@ -288,7 +288,7 @@ class Simulation:
             self._step()
 
     def _step(self):
-        bc, g, dt = self.bc, self.geo, self.dt
+        bc, dt = self.bc, self.dt
         while self.pending and self.pending[0][0] <= self.t + 1e-12:
             _, i, v = self.pending.pop(0)
             self._write(i, v, self.t)
