@@ -219,8 +219,9 @@ def utility_pull(s: Series, settle: float) -> dict:
     """Steady pull within 10 % of the operator's reference; released dead-man: < 10 % within 0.5 s."""
     legs = [i for i in s.true_t]
     t = s.wrench_t
-    pull = -sum(np.interp(t, s.true_t[i], s.true[i][:, 0]) for i in legs)   # rope pulls back: feet push forward
-    order = -s.wrench[:, 0]
+    # the body pulls the rope with what the ground gives its feet (body static): compare with the order
+    pull = sum(np.interp(t, s.true_t[i], s.true[i][:, 0]) for i in legs)
+    order = s.wrench[:, 0]
     held = np.interp(t, s.body_t, s.deadman.astype(float)) > 0.5
     steady = held & (t > t[held][0] + 2.0) if held.any() else held
     if not steady.any():

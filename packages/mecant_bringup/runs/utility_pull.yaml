@@ -7,6 +7,6 @@ duration: 10.0
 settle: 2.0
 mode: utility
 joy:
-  - {t: 2.0, axes: [0.0, -0.6, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
-  - {t: 8.0, axes: [0.0, -0.6, 0.0, 0.0], buttons: [0, 0, 0, 0, 0]}
+  - {t: 2.0, axes: [0.0, 0.6, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
+  - {t: 8.0, axes: [0.0, 0.6, 0.0, 0.0], buttons: [0, 0, 0, 0, 0]}
 metrics: [utility_pull]
