@@ -20,6 +20,7 @@ __all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'plot']
 
 ATTITUDE_DEAD_ZONE = math.radians(0.5)   # body_control.rules_attitude_* dead zone (0.0087 rad)
 ALTITUDE_DEAD_ZONE = 0.015               # body_control.rules_altitude_* dead zone [m]
+STEP_WINDOW = 2.5                        # [s] after an altitude step that belongs to it
 
 
 @dataclass
@@ -141,7 +142,10 @@ def attitude_recovery(s: Series, settle: float) -> dict:
 
 
 def altitude_steps(s: Series, settle: float) -> dict:
-    """Each altitude reference step reached (inside the dead zone) without overshooting it far."""
+    """Each altitude reference step reached (inside the dead zone) without overshooting it far.
+
+    A step is judged over the ``STEP_WINDOW`` after it (or until the next step).
+    """
     if not len(s.body_t):
         return {'altitude_steps': _row(math.inf, 0.0, False, 'no body/state in the bag')}
     ref_at = np.interp(s.t, s.body_t, s.altitude_ref)
@@ -150,7 +154,7 @@ def altitude_steps(s: Series, settle: float) -> dict:
     for k in steps:
         t0, new, old = s.body_t[k + 1], s.altitude_ref[k + 1], s.altitude_ref[k]
         nxt = s.body_t[steps[steps > k][0] + 1] if np.any(steps > k) else s.t[-1]
-        seg = (s.t >= t0) & (s.t < nxt)
+        seg = (s.t >= t0) & (s.t < min(nxt, t0 + STEP_WINDOW))   # later disturbances are not the step's
         err = (s.altitude[seg] - new) * np.sign(new - old)     # > 0: beyond the new reference
         inside = np.nonzero(np.abs(s.altitude[seg] - new) <= ALTITUDE_DEAD_ZONE)[0]
         worst_time = max(worst_time, (s.t[seg][inside[0]] - t0) if len(inside) else math.inf)
