@@ -1,0 +1,124 @@
+#!/usr/bin/env python3
+"""Random search of the body controller's rule parameters on closed-loop runs, without ROS.
+
+    python scripts/tune_rules.py [--trials 60] [--seed 0] [--runs altitude_attitude,support_release]
+
+The 14 rule parameters per axis (4.1.3) and the damping terms were estimated
+from Figs. 9-10; this script plays the named run files on
+:class:`mecant_bringup.offline.OfflineMachine` (the same modules as the ROS
+graph, lock-step, several times faster than real time) for random parameter
+sets around the current ones and prints every improvement of the summed
+metric ratios (value / limit) with its metrics. It writes nothing: check a
+candidate on the real graph with ``scripts/run_scenario.py`` before putting
+it into the YAML (the graph's message delays make it a little less damped).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from mecant_bringup import analysis as A
+from mecant_bringup.offline import OfflineMachine
+from mecant_bringup.runs import load_run
+from mecant_leg_ctrl import params as P
+
+RANGES = dict(att_acc=(2500, 9000), att_slope=(5e4, 4e5), att_bd=(0.01, 0.06), att_bf=(800, 5000), att_d=(0, 2e4),
+              alt_acc=(1500, 5000), alt_bd=(0.015, 0.08), alt_bf=(800, 4000), alt_slope=(0, 1.5e5), alt_d=(0, 2.5e4))
+
+
+def with_candidate(p: dict, x: dict) -> dict:
+    """The parameters with candidate ``x`` applied to every support size (5 and 4 legs 5 / 12 % stronger)."""
+    q = dict(p)
+    for n, f in ((6, 1.0), (5, 1.05), (4, 1.12)):
+        att, alt = list(p[f'body_control.rules_attitude_{n}']), list(p[f'body_control.rules_altitude_{n}'])
+        att[1] = att[2] = x['att_acc'] * f
+        att[5], att[7], att[12] = x['att_bd'], x['att_bf'] * f, x['att_slope'] * f
+        alt[1], alt[2] = x['alt_acc'] * f, 0.67 * x['alt_acc'] * f
+        alt[5], alt[7], alt[12] = x['alt_bd'], x['alt_bf'] * f, x['alt_slope'] * f
+        q[f'body_control.rules_attitude_{n}'], q[f'body_control.rules_altitude_{n}'] = att, alt
+    q['body_control.attitude_damping'], q['body_control.altitude_damping'] = x['att_d'], x['alt_d']
+    return q
+
+
+def current(p: dict) -> dict:
+    att, alt = p['body_control.rules_attitude_6'], p['body_control.rules_altitude_6']
+    return dict(att_acc=att[1], att_slope=att[12], att_bd=att[5], att_bf=att[7], att_d=p['body_control.attitude_damping'],
+                alt_acc=alt[1], alt_bd=alt[5], alt_bf=alt[7], alt_slope=alt[12], alt_d=p['body_control.altitude_damping'])
+
+
+def play(p: dict, run) -> dict:
+    """Run ``run`` offline (events applied directly) and evaluate its metrics."""
+    m = OfflineMachine(p, run.scenario)
+    events = list(run.events)
+    rec, refs = [], []
+
+    def each(t):
+        while events and events[0]['t'] <= t + 1e-9:
+            e = events.pop(0)
+            if 'altitude' in e:
+                m.body.set_altitude(e['altitude'])
+            elif 'mode' in e:
+                m.body.set_mode(e['mode'])
+            elif 'push' in e:
+                m.sim.apply_push(e['push']['force'], e['push'].get('offset', [0, 0, 0]), e['push']['duration'])
+            elif 'release_support' in e:
+                m.sim.release_support(e['release_support'])
+            elif 'soil' in e:
+                m.sim.set_soil(e['soil']['patch'], e['soil']['value'])
+        tr = m.sim.truth()
+        rec.append((t, tr.altitude, tr.roll, tr.pitch, *tr.position[:2]))
+        refs.append(m.body.altitude_ref)
+    try:
+        m.run(run.duration, each)
+    except ValueError:                 # attitude beyond plausibility: this candidate lost the machine
+        return {'lost': (math.inf, 1.0, False, 'attitude out of range')}
+    finally:
+        m.close()
+    r = np.array(rec)
+    s = A.Series(t=r[:, 0], altitude=r[:, 1], roll=r[:, 2], pitch=r[:, 3], xy=r[:, 4:6], body_t=r[:, 0],
+                 altitude_ref=np.array(refs))
+    names = [n for n in run.metrics if n in ('attitude_recovery', 'altitude_steps', 'support_release', 'soft_soil',
+                                             'stand_up', 'attitude_hold')]
+    return A.evaluate(s, names, run.settle)
+
+
+def score(results: dict) -> float:
+    total = 0.0
+    for _, (value, limit, _, _) in results.items():
+        ratio = value / max(limit, 1e-3) if math.isfinite(value) else 10.0
+        total += min(max(ratio, 0.0), 10.0)
+    return total
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--trials', type=int, default=60)
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--runs', default='altitude_attitude,support_release')
+    args = ap.parse_args()
+    p = P.load()
+    runs = [load_run(n) for n in args.runs.split(',')]
+    rng = np.random.default_rng(args.seed)
+    best = math.inf
+    for i in range(args.trials):
+        x = current(p) if i == 0 else {k: float(rng.uniform(*v)) for k, v in RANGES.items()}
+        q = with_candidate(p, x)
+        results = {}
+        for run in runs:
+            results.update({f'{run.name}.{k}': v for k, v in play(q, run).items()})
+        c = score(results)
+        if c < best:
+            best = c
+            passed = sum(ok for _, _, ok, _ in results.values())
+            print(f'trial {i}: score {c:.2f}, {passed}/{len(results)} metrics pass'
+                  f'{" (current parameters)" if i == 0 else ""}')
+            print('  ' + json.dumps({k: round(v, 4) for k, v in x.items()}))
+            for name, (value, limit, ok, _) in results.items():
+                print(f'    {name:40s} {value:8.3f} / {limit:g} {"PASS" if ok else "FAIL"}')
+
+
+if __name__ == '__main__':
+    main()
