@@ -32,6 +32,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Joy
 
 from mecant_msgs.srv import SetAltitude, SetBodyMode, SimEvent
+from mecant_sim.scenario import check_number, data_dir
 
 __all__ = ['Run', 'RunError', 'load_run', 'available_runs', 'RunDriver', 'runs_dir']
 
@@ -56,11 +57,7 @@ class Run:
 
 
 def runs_dir() -> pathlib.Path:
-    here = pathlib.Path(__file__).resolve().parent.parent / 'runs'
-    if here.is_dir():
-        return here
-    from ament_index_python.packages import get_package_share_directory
-    return pathlib.Path(get_package_share_directory('mecant_bringup')) / 'runs'
+    return data_dir('mecant_bringup', 'runs')
 
 
 def available_runs() -> list[str]:
@@ -68,9 +65,7 @@ def available_runs() -> list[str]:
 
 
 def _num(where, v, lo=-math.inf, hi=math.inf) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
-        raise RunError(f'{where}: {v!r} is not a number in [{lo:g}, {hi:g}]')
-    return float(v)
+    return check_number(where, v, lo, hi, error=RunError)
 
 
 EVENT_KEYS = ('altitude', 'push', 'release_support', 'soil', 'mode')

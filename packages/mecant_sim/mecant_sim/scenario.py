@@ -64,25 +64,36 @@ class Scenario:
     support_legs: dict[int, str] = field(default_factory=dict)   # leg id -> support patch name
 
 
-def scenario_dir() -> pathlib.Path:
-    """The scenarios shipped with mecant_sim (source tree or installed share)."""
-    here = pathlib.Path(__file__).resolve().parent.parent / 'scenarios'
+def data_dir(package: str, folder: str) -> pathlib.Path:
+    """``folder`` of ``package``: next to the source tree, else in the installed share."""
+    import importlib
+    here = pathlib.Path(importlib.import_module(package).__file__).resolve().parent.parent / folder
     if here.is_dir():
         return here
     from ament_index_python.packages import get_package_share_directory
-    return pathlib.Path(get_package_share_directory('mecant_sim')) / 'scenarios'
+    return pathlib.Path(get_package_share_directory(package)) / folder
+
+
+def scenario_dir() -> pathlib.Path:
+    """The scenarios shipped with mecant_sim (source tree or installed share)."""
+    return data_dir('mecant_sim', 'scenarios')
 
 
 def available() -> list[str]:
     return sorted(p.stem for p in scenario_dir().glob('*.yaml'))
 
 
-def _num(where: str, value: Any, lo: float = -math.inf, hi: float = math.inf) -> float:
+def check_number(where: str, value: Any, lo: float = -math.inf, hi: float = math.inf,
+                 error: type[ValueError] = ScenarioError) -> float:
+    """``value`` as a float, or ``error`` naming ``where`` when it is not a finite number in [lo, hi]."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScenarioError(f'{where}: {value!r} is not a finite number')
+        raise error(f'{where}: {value!r} is not a finite number')
     if not lo <= value <= hi:
-        raise ScenarioError(f'{where}: {value!r} is outside [{lo:g}, {hi:g}]')
+        raise error(f'{where}: {value!r} is outside [{lo:g}, {hi:g}]')
     return float(value)
+
+
+_num = check_number
 
 
 def _vec(where: str, value: Any, n: int, lo=-math.inf, hi=math.inf) -> tuple[float, ...]:
