@@ -2,13 +2,15 @@
 """Run a closed-loop MECANT I scenario: simulator, six leg controllers, body controller (the main job).
 
     python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes] [--seed N] [--realtime]
+                                        [--set body_control.attitude_damping=3000 ...]
 
 Runs the named run of ``packages/mecant_bringup/runs/`` (or a path to your
 own run file) to its end with a progress bar, records every topic to a
 rosbag2 bag (MCAP), prints the run's metrics from the bag and writes the
 thesis-style PNG plots next to it. In one process by default (faster than
 real time, in lockstep); ``--processes`` starts one OS process per node.
-``--list`` shows the runs.
+``--list`` shows the runs; ``--set NAME=VALUE`` overrides a parameter of
+``mecant1.yaml`` for this run (VALUE in YAML: ``0.5``, ``[1, 2, 3]``).
 """
 from __future__ import annotations
 
@@ -18,12 +20,14 @@ import sys
 import time
 
 import rclpy
+import yaml
 
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import MachineGraph
 from mecant_bringup.processes import start_graph, stop_graph
 from mecant_bringup.recorder import BagRecorder
 from mecant_bringup.runs import RunDriver, RunError, available_runs, load_run
+from mecant_leg_ctrl import params as P
 
 HERE = pathlib.Path(__file__).resolve().parent
 
@@ -37,7 +41,7 @@ def progress(t: float, total: float, width: int = 40) -> None:
 
 
 def in_process(run, args, bag: pathlib.Path) -> float:
-    with MachineGraph(run.scenario, args.seed, args.gui) as g:
+    with MachineGraph(run.scenario, args.seed, args.gui, overrides=args.set) as g:
         helper = g.helper('run_driver')
         driver = RunDriver(helper, run)
         recorder = BagRecorder(helper, bag)
@@ -54,7 +58,7 @@ def in_process(run, args, bag: pathlib.Path) -> float:
 def multi_process(run, args, bag: pathlib.Path) -> float:
     """One OS process per node on an isolated DDS domain; this process drives and records."""
     procs, _ = start_graph(run.scenario, args.duration + 0.5, seed=args.seed,
-                           real_time_factor=1.0 if args.realtime else 0.0, gui=args.gui)
+                           real_time_factor=1.0 if args.realtime else 0.0, gui=args.gui, overrides=args.set)
     rclpy.init()
     from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
@@ -78,6 +82,24 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     return wall
 
 
+def parse_overrides(items: list[str]) -> dict[str, object]:
+    """``NAME=VALUE`` strings -> {NAME: value}, checked against the parameter schema."""
+    out = {}
+    for item in items:
+        name, sep, text = item.partition('=')
+        if not sep:
+            raise ValueError(f'--set {item!r}: expected NAME=VALUE')
+        if name not in P.SCHEMA:
+            raise ValueError(f'--set {item!r}: unknown parameter {name!r}')
+        value = yaml.safe_load(text)
+        if isinstance(value, int) and P.SCHEMA[name].kind is float:
+            value = float(value)
+        if isinstance(value, list):
+            value = [float(v) if isinstance(v, int) else v for v in value]
+        out[name] = value
+    return out
+
+
 def now(node) -> float:
     return node.get_clock().now().nanoseconds * 1e-9
 
@@ -91,6 +113,8 @@ def main() -> int:
     ap.add_argument('--processes', action='store_true', help='one OS process per node')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
+    ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
+                    help='override a machine parameter for this run (repeatable)')
     ap.add_argument('--list', action='store_true', help='list the runs and exit')
     ap.add_argument('--check', action='store_true', help='exit with status 1 when a metric fails')
     args = ap.parse_args()
@@ -101,6 +125,11 @@ def main() -> int:
     try:
         run = load_run(args.run)
     except RunError as exc:
+        print(f'run_scenario: {exc}', file=sys.stderr)
+        return 2
+    try:
+        args.set = parse_overrides(args.set)
+    except ValueError as exc:
         print(f'run_scenario: {exc}', file=sys.stderr)
         return 2
     args.duration = args.duration or run.duration

@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/SetDistributionMethod.srv"
   "srv/ResetSim.srv"
   "srv/SimEvent.srv"
+  "srv/LiftLegs.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -7,19 +7,22 @@ set, distribution (``distribution``) and feasibility handling
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from mecant_leg_ctrl import kinematics as K
+from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_POSITION, MODE_SUPPORT
 
 from . import distribution as D
 from . import feasibility as FZ
+from . import gait as G
 from . import reference as R
 from .errors import InfeasibleDistribution
 
-__all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS']
+__all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
 SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
@@ -64,6 +67,32 @@ class BodyOutput:
     messages: list[str] = field(default_factory=list)
     positions: dict[int, np.ndarray] = field(default_factory=dict)   # decomposed mode: foot targets, body frame
     search: list[int] = field(default_factory=list)   # healthy legs without contact: force-controlled down (5.3.5)
+    swing: dict[int, np.ndarray] = field(default_factory=dict)   # legs held in the air: foot targets, body frame
+
+
+def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[int, tuple[int, np.ndarray, np.ndarray]]:
+    """What to send each leg: {leg: (LegCommand mode, force, position)}, body frame.
+
+    Supporting legs follow their force (``support``), their vertical force
+    and horizontal position (``decomposed``, 6.2) or their position alone
+    (``position``, the baseline); legs in the air follow their swing target;
+    legs searching for the ground go down under ``search_force``.
+    """
+    zero = np.zeros(3)
+    cmds = {}
+    for i, f in out.forces.items():
+        f = np.asarray(f, float)
+        if leg_mode == 'decomposed' and i in out.positions:
+            cmds[i] = (MODE_DECOMPOSED, f, out.positions[i])
+        elif leg_mode == 'position' and i in out.positions:
+            cmds[i] = (MODE_POSITION, f, out.positions[i])
+        else:
+            cmds[i] = (MODE_SUPPORT, f, zero)
+    for i, target in out.swing.items():
+        cmds[i] = (MODE_POSITION, zero, np.asarray(target, float))
+    for i in out.search:
+        cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero)
+    return cmds
 
 
 class BodyController:
@@ -94,6 +123,7 @@ class BodyController:
         self._last_alt = None
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
+        self._last_wrench = np.zeros(6)
         self._anchors: dict[int, np.ndarray] = {}
         self._attitude: np.ndarray | None = None
         self._alt_prev: float | None = None
@@ -101,12 +131,28 @@ class BodyController:
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
+        self.lifted: dict[int, np.ndarray | None] = {}    # leg -> foot target in the air (None: not yet captured)
+        self._unloading: dict[int, float] = {}             # leg -> time its unloading ramp started (4.4)
+        self._loading: dict[int, float] = {}               # leg -> time it landed: loading ramp (4.4)
+        self._support_before: set[int] | None = None
+        self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']))
+        self._gait_targets: dict[int, np.ndarray] = {}
+        self._feet_before: dict[int, np.ndarray] = {}
+        self.velocity_estimate = np.zeros(2)
 
     # --- configuration ------------------------------------------------------
     def set_mode(self, mode: str) -> None:
         if mode not in MODES:
             raise ValueError(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
+        if self.mode == 'walk' and mode != 'walk':      # legs in the air come down and support
+            self.gait.reset()
+            self.lifted, self._gait_targets = {}, {}
         self.mode = mode
+
+    def set_gait(self, kind: str) -> None:
+        if kind not in G.KINDS:
+            raise ValueError(f'unknown gait {kind!r}; expected one of {", ".join(G.KINDS)}')
+        self.gait = G.Gait(G.GaitParams(**{**self.gait.p.__dict__, 'kind': kind}), self.gait.centres)
 
     def set_method(self, method: str, plane: str | None = None) -> None:
         if method not in METHODS:
@@ -122,17 +168,72 @@ class BodyController:
             raise ValueError(f'altitude reference {altitude} outside [{lo}, {hi}] m')
         self.altitude_ref = float(altitude)
 
+    def lift_legs(self, legs, feet: dict[int, np.ndarray] | None = None) -> str:
+        """Hold ``legs`` in the air (position control), the others on the ground; [] puts all down.
+
+        A leg to lift is first unloaded: its force ramps to zero over
+        ``support_ramp_time`` while the others take its share (4.4), then it
+        rises ``lift_height``. Refused (ValueError) for an unknown leg id or when
+        the remaining legs cannot carry the body: fewer than three, or, with
+        ``feet`` (leg -> body-frame foot position) given, a centre of gravity
+        less than ``distribution.stability_min_margin`` inside their polygon.
+        """
+        legs = sorted({int(i) for i in legs})
+        bad = [i for i in legs if i not in range(1, 7)]
+        if bad:
+            raise ValueError(f'unknown leg id {bad[0]}; legs are 1..6')
+        stay = [i for i in range(1, 7) if i not in legs]
+        if len(stay) < 3:
+            raise ValueError(f'lifting {legs} leaves {len(stay)} legs to support; at least 3 are needed')
+        if feet is not None and all(i in feet for i in stay):
+            margin = FZ.stability_margin(np.array([feet[i] for i in stay]), self.cg[:2])
+            if margin < self.p['distribution.stability_min_margin']:
+                raise ValueError(f'legs {stay} would support with a stability margin of {margin:.2f} m '
+                                 f'(below {self.p["distribution.stability_min_margin"]:.2f} m)')
+        self.lifted = {i: self.lifted.get(i) for i in legs}
+        return f'legs {legs} in the air, {stay} supporting' if legs else 'all legs supporting'
+
     # --- pieces ------------------------------------------------------------------
     def support_set(self, t: float, legs: dict[int, LegInput]) -> list[int]:
         """Legs with a fresh state (<= two servo intervals old), usable sensors and ground contact.
 
         A leg waiting for commands (FAULT_STALE_COMMAND) or refusing a position
         target (FAULT_UNREACHABLE) is healthy and may support; a leg without
-        trustworthy sensors (FAULT_STALE_SENSORS, FAULT_BAD_INPUT) may not.
+        trustworthy sensors (FAULT_STALE_SENSORS, FAULT_BAD_INPUT) may not. A
+        leg to lift stays until its unloading ramp has run; a leg that has
+        just landed stays through its loading ramp even if its small first
+        force reads as no contact.
         """
         timeout = self.p['body_control.stale_leg_timeout']
-        return sorted(i for i, leg in legs.items()
-                      if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and leg.contact)
+        ramp = self.p['body_control.support_ramp_time']
+        out = []
+        for i, leg in legs.items():
+            if t - leg.stamp > timeout or leg.fault in SENSOR_FAULTS:
+                continue
+            if i in self.lifted:
+                if leg.contact and t - self._unloading.setdefault(i, t) < ramp - 1e-9:
+                    out.append(i)
+            elif leg.contact or t - self._loading.get(i, -math.inf) < ramp - 1e-9:
+                out.append(i)
+        for i in out:
+            if self._support_before is not None and i not in self._support_before and i not in self.lifted:
+                self._loading.setdefault(i, t)
+        self._loading = {i: s for i, s in self._loading.items() if i in out and t - s < ramp - 1e-9}
+        self._support_before = set(out)
+        return sorted(out)
+
+    def _ramp_weight(self, t: float, leg: int) -> float:
+        """A ramping leg's share of its distributed force, linear in time (4.4): 1 -> 0 unloading, 0 -> 1 loading."""
+        ramp = self.p['body_control.support_ramp_time']
+        if ramp <= 0:
+            return 0.0 if leg in self.lifted else 1.0
+        if leg in self.lifted:
+            return max(0.0, 1.0 - (t - self._unloading.get(leg, t)) / ramp)
+        return min(1.0, (t - self._loading.get(leg, t)) / ramp)
+
+    def ramping(self) -> bool:
+        return bool(self._loading) or any(i in self._support_before for i in self.lifted
+                                          if self._support_before is not None)
 
     def _rule_set(self, n: int) -> list[R.RuleController]:
         key = 6 if n >= 6 else 5 if n == 5 else 4
@@ -179,8 +280,60 @@ class BodyController:
     # --- the cycle -------------------------------------------------------------
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
+        if self.mode == 'walk':
+            self._walk(t, legs)
+        self._unloading = {i: s for i, s in self._unloading.items() if i in self.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
+        out.swing = self._swing_targets(legs, out.support)
+        return out
+
+    def _walk(self, t: float, legs: dict[int, LegInput]) -> None:
+        """Walk mode: the gait chooses the legs in the air (6.1) and their foot targets."""
+        timeout = self.p['body_control.stale_leg_timeout']
+        fresh = {i: leg for i, leg in legs.items() if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS}
+        moving = bool(np.linalg.norm(self._velocity[:2]) > 1e-3 or abs(self._rate[2]) > 1e-3)
+        targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
+                                   {i: leg.contact for i, leg in fresh.items()}, self._velocity, self._rate[2],
+                                   moving, lambda lift: self.can_lift(fresh, lift),
+                                   self.p['body_control.support_ramp_time'])
+        self.lifted = {i: None for i in targets}
+        self._gait_targets = targets
+
+    def can_lift(self, legs: dict[int, LegInput], lift: list[int]) -> bool:
+        """The free gait's test of a candidate support set (6.1): the legs that stay carry the weight.
+
+        No ramp may be running, at least three legs stay, the centre of gravity
+        is ``stability_min_margin`` inside their polygon and their distribution
+        of the gravity wrench asks no leg to pull.
+        """
+        if self.ramping():
+            return False
+        stay = [i for i in sorted(self._support_before or ()) if i in legs and i not in lift and i not in self.lifted]
+        if len(stay) < 3:
+            return False
+        feet = np.array([legs[i].foot for i in stay])
+        joints = np.array([legs[i].joints for i in stay])
+        if FZ.stability_margin(feet, self.cg[:2]) < self.p['distribution.stability_min_margin']:
+            return False
+        base = R.gravity_wrench(R.gravity_direction(0.0, 0.0), self.mass, self.g, self.cg)
+        try:
+            forces = self._distribute(feet, base, joints)
+        except (InfeasibleDistribution, ValueError):
+            return False
+        return not self._check(feet, forces, joints, self.cg[:2]).upward_force
+
+    def _swing_targets(self, legs: dict[int, LegInput], support: list[int]) -> dict[int, np.ndarray]:
+        """Lifted legs off the support: on the gait's trajectory, else ``lift_height`` above where they left."""
+        out = {}
+        for i, target in self.lifted.items():
+            if i in support or i not in legs:
+                continue
+            if i in self._gait_targets:
+                target = self._gait_targets[i]
+            elif target is None:
+                target = self.lifted[i] = legs[i].foot + np.array([0.0, 0.0, self.p['body_control.lift_height']])
+            out[i] = target.copy()
         return out
 
     def _step(self, t, legs, roll, pitch, gyro, op) -> BodyOutput:
@@ -230,29 +383,35 @@ class BodyController:
         if self._alt_prev is not None:   # filtered altitude rate for the damping term
             self._alt_rate += 0.3 * ((alt - self._alt_prev) / dt - self._alt_rate)
         self._alt_prev = alt
-        corr[:3] = (self._rule_out[0] - self.p['body_control.altitude_damping'] * self._alt_rate) * up
-        corr[3:5] = self._rule_out[1:] - self.p['body_control.attitude_damping'] * gyro[:2]
+        bc = 'body_control.'
+        corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self.altitude_ref - alt)
+                    - self.p[bc + 'altitude_damping'] * self._alt_rate) * up
+        corr[3:5] = (self._rule_out[1:] - self.p[bc + 'attitude_stiffness'] * np.array([f_roll, f_pitch])
+                     - self.p[bc + 'attitude_damping'] * gyro[:2])
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
+        if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed
+            oper[:2] += self.p['body_control.velocity_gain'] * (self._velocity[:2] - self.velocity_estimate)
+            oper[5] += self.p['body_control.yaw_rate_gain'] * (self._rate[2] - gyro[2])
         if self.mode == 'utility':
             oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
         oper = oper + corr
         cg_xy = self.cg[:2]
         failed = []
 
-        def distribute(f, w):
+        def distribute(f, w, j=joints):
             try:
-                return self._distribute(f, w, joints)
+                return self._distribute(f, w, j)
             except (InfeasibleDistribution, ValueError) as exc:   # ValueError: e.g. collinear feet
                 failed.append(str(exc))
                 return None
 
-        def check(f, forces):
+        def check(f, forces, j=joints):
             if forces is None:
                 out = FZ.Feasibility(upward_force=True)
                 out.messages.append(failed[-1])
                 return out
-            return self._check(f, forces, joints, cg_xy)
+            return self._check(f, forces, j, cg_xy)
 
         forces, wrench, feas, scale, stab = FZ.feasible_distribution(
             distribute, feet, base, oper, check, cg_xy=cg_xy,
@@ -267,11 +426,34 @@ class BodyController:
             feas.change_support_set = True
             out.feasibility = feas
             return out
+        forces = self._ramp(t, support, feet, joints, forces, wrench, distribute, check)
         result = {i: forces[k] for k, i in enumerate(support)}
-        self._last_forces = result
+        self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
                           tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages,
                           positions=self.foot_targets())
+
+    def _ramp(self, t, support, feet, joints, forces, wrench, distribute, check) -> np.ndarray:
+        """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time.
+
+        ``F_rest`` is the distribution without the ramping legs; both give
+        the same wrench, so their blend does too. When the legs that stay
+        cannot carry the wrench alone, an unloading ramp starts over.
+        """
+        moving = [k for k, i in enumerate(support) if i in self.lifted or i in self._loading]
+        if not moving:
+            return forces
+        stay = [k for k in range(len(support)) if k not in moving]
+        rest = distribute(feet[stay], wrench, joints[stay]) if len(stay) >= 3 else None
+        if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
+            for k in moving:
+                if support[k] in self.lifted:
+                    self._unloading[support[k]] = t
+            return forces
+        w = float(np.mean([self._ramp_weight(t, support[k]) for k in moving]))
+        blended = w * forces
+        blended[stay] += (1.0 - w) * rest
+        return blended
 
     def _fuse(self, roll: float, pitch: float, gyro: np.ndarray, dt: float) -> tuple[float, float]:
         """Attitude from the (median-filtered) inclinometer and the rate gyro.
@@ -294,8 +476,8 @@ class BodyController:
     def searching(self, t: float, legs: dict[int, LegInput], support: list[int]) -> list[int]:
         """Fresh, healthy legs without ground contact: sent down under a small force (5.3.5, Figs. 60-63)."""
         timeout = self.p['body_control.stale_leg_timeout']
-        return sorted(i for i, leg in legs.items() if i not in support and t - leg.stamp <= timeout
-                      and leg.fault not in SENSOR_FAULTS and not leg.contact)
+        return sorted(i for i, leg in legs.items() if i not in support and i not in self.lifted
+                      and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and not leg.contact)
 
     def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float) -> None:
         """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.
@@ -303,6 +485,11 @@ class BodyController:
         In motion mode the places move against the body's velocity and yaw
         rate references, so the body sways and turns over its feet.
         """
+        both = [i for i in support if i in self._feet_before]
+        if both:   # the body moves against its ground-fixed feet: odometry for the velocity feedback
+            step = np.mean([legs[i].foot[:2] - self._feet_before[i] for i in both], axis=0)
+            self.velocity_estimate += 0.3 * (-step / dt - self.velocity_estimate)
+        self._feet_before = {i: legs[i].foot[:2].copy() for i in support}
         self._anchors = {i: self._anchors.get(i, legs[i].foot.copy()) for i in support}
         if self.mode in ('motion', 'walk'):
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
@@ -310,11 +497,21 @@ class BodyController:
                 a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
 
     def foot_targets(self) -> dict[int, np.ndarray]:
-        return {i: a.copy() for i, a in self._anchors.items()}
+        """Support-leg position targets: decomposed (6.2) and the position-control baseline.
+
+        The baseline holds every foot at the altitude reference below the body,
+        as the machine stood before force control: no force feedback at all.
+        """
+        out = {i: a.copy() for i, a in self._anchors.items()}
+        if self.leg_mode == 'position':
+            for a in out.values():
+                a[2] = -self.altitude_ref
+        return out
 
     def _hold(self, t0, support, roll, pitch, msgs) -> BodyOutput:
         held = {i: f for i, f in self._last_forces.items() if i in support}
         feas = FZ.Feasibility(upward_force=True, change_support_set=True, messages=list(msgs))
-        return BodyOutput(held, np.zeros(6), np.zeros(6), feas, 0.0, support, float('nan'), roll, pitch,
+        wrench = self._last_wrench if held else np.zeros(6)     # what the held forces were ordered for
+        return BodyOutput(held, wrench.copy(), np.zeros(6), feas, 0.0, support, float('nan'), roll, pitch,
                           (0, 0, 0), time.perf_counter() - t0, held=True, messages=msgs,
                           positions=self.foot_targets())

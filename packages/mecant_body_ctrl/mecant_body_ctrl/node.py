@@ -4,7 +4,8 @@ Subscribes ``leg_N/state`` (N = 1..6), ``imu`` and ``joy``; publishes
 ``leg_N/command``, ``body/wrench_reference`` (WrenchStamped),
 ``body/distribution`` (ForceDistribution), ``body/state``,
 ``body/force_markers`` (MarkerArray) and ``/diagnostics``. Services
-``body/set_mode``, ``body/set_distribution_method``, ``body/set_altitude``.
+``body/set_mode``, ``body/set_distribution_method``, ``body/set_altitude``,
+``body/lift_legs``.
 """
 from __future__ import annotations
 
@@ -17,19 +18,20 @@ from geometry_msgs.msg import Point, Vector3, WrenchStamped
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
 from mecant_leg_ctrl.node import make_executor
-from mecant_leg_ctrl.ros_params import declare_machine_parameters
+from mecant_leg_ctrl.ros_params import declare_machine_parameters, validator
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
-from mecant_msgs.srv import SetAltitude, SetBodyMode, SetDistributionMethod
+from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
-from .controller import METHODS, MODES, BodyController, LegInput, Operator
+from .controller import METHODS, MODES, BodyController, LegInput, Operator, leg_commands
 from .distribution import PLANES
 
 LEGS = range(1, 7)
+PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.', 'gait.')
 JOY_TIMEOUT = 0.5          # [s] no /joy for this long counts as dead-man released
 
 
@@ -42,7 +44,7 @@ class BodyControllerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__('body_controller', **kwargs)
-        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.'))
+        p = declare_machine_parameters(self, PREFIXES)
         self.joy_map = {name: self.declare_parameter(f'joy.{name}', default, ParameterDescriptor(
             description=desc, read_only=True)).value for name, default, desc in (
             ('axis_vx', 1, 'Joy axis for forward velocity / utility u_x'),
@@ -50,6 +52,8 @@ class BodyControllerNode(Node):
             ('axis_wz', 3, 'Joy axis for yaw rate'),
             ('enable_button', 4, 'dead-man (enable) button'))}
         self.core = BodyController(p)
+        self.add_on_set_parameters_callback(self._on_parameters)
+        self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.legs: dict[int, LegInput] = {}
         self.attitude = None           # (roll, pitch, gyro, stamp)
         self.operator = Operator()
@@ -69,10 +73,22 @@ class BodyControllerNode(Node):
         self.create_service(SetBodyMode, 'body/set_mode', self._srv_mode)
         self.create_service(SetDistributionMethod, 'body/set_distribution_method', self._srv_method)
         self.create_service(SetAltitude, 'body/set_altitude', self._srv_altitude)
+        self.create_service(LiftLegs, 'body/lift_legs', self._srv_lift)
         self.create_timer(p['body_control.period'], self._tick)
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_parameters(self, changes):
+        """Run-time changes of the writable parameters (already validated) reach the core."""
+        for c in changes:
+            if c.name in self.core.p:
+                self.core.p[c.name] = list(c.value) if isinstance(self.core.p[c.name], list) else c.value
+            if c.name == 'body_control.leg_mode':
+                self.core.leg_mode = c.value
+            elif c.name == 'gait.kind':
+                self.core.set_gait(c.value)
+        return SetParametersResult(successful=True)
 
     # --- inputs -------------------------------------------------------------
     def _reject(self, what: str) -> None:
@@ -149,6 +165,9 @@ class BodyControllerNode(Node):
             return f'altitude reference {req.altitude:.3f} m'
         return self._answer(res, action)
 
+    def _srv_lift(self, req, res):
+        return self._answer(res, lambda: self.core.lift_legs(list(req.legs), {i: l.foot for i, l in self.legs.items()}))
+
     # --- the cycle ---------------------------------------------------------------
     def _tick(self) -> None:
         t = self.now()
@@ -162,17 +181,10 @@ class BodyControllerNode(Node):
         except ValueError as exc:
             return self._diagnose(t, DiagnosticStatus.ERROR, f'input refused: {exc}; holding', None)
         stamp = self.get_clock().now().to_msg()
-        for i, f in out.forces.items():
-            cmd = LegCommand(leg_id=i, mode=LegCommand.MODE_SUPPORT, force=Vector3(x=f[0], y=f[1], z=f[2]))
-            if self.core.leg_mode == 'decomposed' and i in out.positions:
-                cmd.mode = LegCommand.MODE_DECOMPOSED
-                cmd.position = Point(x=float(out.positions[i][0]), y=float(out.positions[i][1]),
-                                     z=float(out.positions[i][2]))
-            cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
-            self.cmd_pubs[i].publish(cmd)
-        search = self.core.p['body_control.ground_search_force']
-        for i in out.search:                 # legs in the air: force control takes them down to the ground
-            cmd = LegCommand(leg_id=i, mode=LegCommand.MODE_SUPPORT, force=Vector3(x=0.0, y=0.0, z=search))
+        for i, (mode, f, pos) in leg_commands(out, self.core.leg_mode,
+                                              self.core.p['body_control.ground_search_force']).items():
+            cmd = LegCommand(leg_id=i, mode=mode, force=Vector3(x=float(f[0]), y=float(f[1]), z=float(f[2])),
+                             position=Point(x=float(pos[0]), y=float(pos[1]), z=float(pos[2])))
             cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
             self.cmd_pubs[i].publish(cmd)
         self._publish_outputs(stamp, out)

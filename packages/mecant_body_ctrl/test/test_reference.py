@@ -58,7 +58,7 @@ def rule(**kw):
 
 def test_rule_controller_corrects_and_brakes():
     c = R.RuleController(rule(saturation_slope=0.0))
-    assert c.step(0.05, 0.0) == pytest.approx(4000.0)               # error beyond dead zone: accelerate
+    assert c.step(0.05, 0.0) == pytest.approx(c.p.accel_pos)        # error beyond dead zone: accelerate
     assert c.state == R.ACCELERATING
     assert c.step(0.01, 0.1) < 0 and c.state == R.BRAKING            # near, fast: brake
     assert c.step(0.012, -0.01) == 0.0 and c.state == R.IDLE         # speed reversed: stop braking

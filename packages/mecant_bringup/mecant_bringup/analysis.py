@@ -186,12 +186,23 @@ def _window(s: Series, start: float):
 
 
 def support_release(s: Series, settle: float, release: float = 3.0) -> dict:
+    """Altitude sag and attitude after the fork-lift support is released (6.2).
+
+    The altitude is held over the supporting feet (4.1.3), so a foot that
+    drops from the fork moves the settled level by the fork height over the
+    number of legs; the metric counts how far the body leaves the band
+    between the level before the release and the level it settles at.
+    """
     before = (s.t > release - 0.5) & (s.t < release)
     after = s.t >= release
     base = float(np.mean(s.altitude[before])) if before.any() else float(s.altitude[after][0])
-    dz = float(np.max(np.abs(s.altitude[after] - base)))
+    final = float(np.mean(s.altitude[s.t > s.t[-1] - 1.0]))
+    lo, hi = min(base, final), max(base, final)
+    a = s.altitude[after]
+    dz = float(max(lo - np.min(a), np.max(a) - hi, 0.0))
     att = math.degrees(max(np.max(np.abs(s.roll[after])), np.max(np.abs(s.pitch[after]))))
-    return {'release_altitude': _row(dz, 0.03, dz <= 0.03, f'altitude moved {1e3 * dz:.0f} mm (limit 30)'),
+    return {'release_altitude': _row(dz, 0.03, dz <= 0.03, f'altitude left [{1e3 * lo:.0f}, {1e3 * hi:.0f}] mm '
+                                     f'(before, settled) by {1e3 * dz:.0f} mm (limit 30)'),
             'release_attitude': _row(att, 3.0, att <= 3.0, f'|roll|, |pitch| up to {att:.1f} deg (limit 3)')}
 
 

@@ -14,8 +14,8 @@ from typing import Callable
 
 import numpy as np
 
-from mecant_body_ctrl.controller import BodyController, LegInput, Operator
-from mecant_leg_ctrl.leg import Command, MODE_DECOMPOSED, MODE_SUPPORT
+from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
+from mecant_leg_ctrl.leg import Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
 
@@ -46,13 +46,9 @@ class OfflineMachine:
             return
         out = self.body.step(t, legs, imu.roll, imu.pitch, imu.rate, self.operator)
         self.out = out
-        for i in out.search:
-            self.commands[i] = Command(t, i, MODE_SUPPORT, np.array([0.0, 0.0, self.p['body_control.ground_search_force']]))
-        for i, f in out.forces.items():
-            if self.body.leg_mode == 'decomposed' and i in out.positions:
-                self.commands[i] = Command(t, i, MODE_DECOMPOSED, np.asarray(f, float), out.positions[i])
-            else:
-                self.commands[i] = Command(t, i, MODE_SUPPORT, np.asarray(f, float))
+        for i, (mode, force, position) in leg_commands(out, self.body.leg_mode,
+                                                       self.p['body_control.ground_search_force']).items():
+            self.commands[i] = Command(t, i, mode, force, position)
 
     def command(self, t: float, leg: int) -> Command | None:
         return self.commands.get(leg)

@@ -14,6 +14,7 @@ events and a scripted joystick::
       - {t: 3.0, release_support: 2}                   # sim/event RELEASE_SUPPORT
       - {t: 3.0, soil: {patch: bog, value: 0.5}}       # sim/event SET_SOIL
       - {t: 4.0, mode: motion}                         # body/set_mode
+      - {t: 0.2, lift: [3, 6]}                         # body/lift_legs ([] puts all down)
     joy:                           # sensor_msgs/Joy held from t until the next entry, 20 Hz
       - {t: 2.0, axes: [0.0, 0.5, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
     metrics: [attitude_recovery]   # names in mecant_bringup.analysis.METRICS
@@ -31,7 +32,7 @@ import yaml
 from rclpy.node import Node
 from sensor_msgs.msg import Joy
 
-from mecant_msgs.srv import SetAltitude, SetBodyMode, SimEvent
+from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SimEvent
 from mecant_sim.scenario import check_number, data_dir
 
 __all__ = ['Run', 'RunError', 'load_run', 'available_runs', 'RunDriver', 'runs_dir']
@@ -68,7 +69,7 @@ def _num(where, v, lo=-math.inf, hi=math.inf) -> float:
     return check_number(where, v, lo, hi, error=RunError)
 
 
-EVENT_KEYS = ('altitude', 'push', 'release_support', 'soil', 'mode')
+EVENT_KEYS = ('altitude', 'push', 'release_support', 'soil', 'mode', 'lift')
 
 
 def parse_run(d: dict, source: str = '<run>') -> Run:
@@ -91,6 +92,8 @@ def parse_run(d: dict, source: str = '<run>') -> Run:
         if len(keys) != 1 or keys[0] not in EVENT_KEYS:
             raise RunError(f'events[{i}]: needs t and one of {", ".join(EVENT_KEYS)}, got {sorted(e)}')
         _num(f'events[{i}].t', e.get('t'), 0.0, run.duration)
+        if keys[0] == 'lift' and not (isinstance(e['lift'], list) and all(isinstance(i, int) for i in e['lift'])):
+            raise RunError(f'events[{i}].lift: expected a list of leg ids, got {e["lift"]!r}')
         if keys[0] == 'mode' and e['mode'] not in MODES:
             raise RunError(f'events[{i}].mode: {e["mode"]!r} is not one of {", ".join(MODES)}')
         run.events.append(dict(e))
@@ -131,6 +134,7 @@ class RunDriver:
         self.cli_alt = node.create_client(SetAltitude, 'body/set_altitude')
         self.cli_mode = node.create_client(SetBodyMode, 'body/set_mode')
         self.cli_event = node.create_client(SimEvent, 'sim/event')
+        self.cli_lift = node.create_client(LiftLegs, 'body/lift_legs')
         self.log: list[str] = []
         self._last_joy = -math.inf
         self._started = False
@@ -166,6 +170,8 @@ class RunDriver:
             self._call(self.cli_alt, SetAltitude.Request(altitude=float(e['altitude'])), f't={t:g} altitude')
         elif 'mode' in e:
             self._call(self.cli_mode, SetBodyMode.Request(mode=MODES.index(e['mode'])), f't={t:g} mode')
+        elif 'lift' in e:
+            self._call(self.cli_lift, LiftLegs.Request(legs=[int(i) for i in e['lift']]), f't={t:g} lift')
         elif 'release_support' in e:
             self._call(self.cli_event, SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT,
                                                         leg_id=int(e['release_support'])), f't={t:g} release')

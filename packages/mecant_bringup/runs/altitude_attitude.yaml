@@ -9,6 +9,6 @@ settle: 2.0
 events:
   - {t: 2.5, altitude: 0.66}
   - {t: 5.0, altitude: 0.61}
-  - {t: 7.5, push: {force: [0.0, 0.0, -5000.0], offset: [0.0, 1.0, 0.0], duration: 0.5}}
-  - {t: 11.0, push: {force: [0.0, 0.0, -2000.0], offset: [1.3, 0.0, 0.0], duration: 0.5}}
+  - {t: 7.5, push: {force: [0.0, 0.0, -9000.0], offset: [0.0, 1.0, 0.0], duration: 0.5}}
+  - {t: 11.0, push: {force: [0.0, 0.0, -7000.0], offset: [1.3, 0.0, 0.0], duration: 0.5}}
 metrics: [attitude_recovery, altitude_steps, force_sum]

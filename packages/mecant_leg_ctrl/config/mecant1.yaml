@@ -123,23 +123,46 @@
       # [dead_zone, accel_pos, accel_neg, high_extra, high_level, braking_distance,
       #  brake_speed, brake_force, brake_steps, brake_steps_short, large_speed,
       #  large_brake_gain, saturation_slope, oscillation_window]
-      # Altitude in m / N: Fig. 9-10 (+3000 N lift, 2850 N up with -4200 N brake);
-      # braking forces "much smaller than accelerating" in steady tuning (4.1.3). est.
-      rules_altitude_6: [0.015, 3000.0, 2000.0, 400.0, 0.75, 0.04, 0.02, 1500.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
-      rules_altitude_5: [0.015, 3200.0, 2100.0, 400.0, 0.75, 0.04, 0.02, 1600.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
-      rules_altitude_4: [0.015, 3500.0, 2300.0, 450.0, 0.75, 0.04, 0.02, 1800.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
-      # Attitude in rad / N m: dead zone 0.5 deg; Fig. 19 slope and limit. est.
-      rules_attitude_6: [0.0087, 4000.0, 4000.0, 0.0, 0.75, 0.015, 0.02, 1500.0, 3.0, 2.0, 0.15, 2.0, 150000.0, 3.0]
-      rules_attitude_5: [0.0087, 4200.0, 4200.0, 0.0, 0.75, 0.015, 0.02, 1600.0, 3.0, 2.0, 0.15, 2.0, 160000.0, 3.0]
-      rules_attitude_4: [0.0087, 4500.0, 4500.0, 0.0, 0.75, 0.015, 0.02, 1800.0, 3.0, 2.0, 0.15, 2.0, 170000.0, 3.0]
+      # The rules are the thesis's coarse correction; the spring-damper terms
+      # below (every body cycle) do the fine work: with the 160 ms rule period,
+      # the 40 ms leg servo and the ~80 ms force response, rules strong enough
+      # to act alone (Fig. 9-10: +3000 N lift, -4200 N brake) limit-cycle at
+      # +-40 mm and +-2.5 deg on our machine (docs/CLOSED_LOOP.md), so their
+      # forces are a third of Fig. 9-10's. est., tuned with scripts/run_scenario.py --set.
+      # Altitude in m / N.
+      rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 500.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_5: [0.015, 1050.0, 740.0, 160.0, 0.75, 0.04, 0.02, 530.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_4: [0.015, 1120.0, 780.0, 170.0, 0.75, 0.04, 0.02, 560.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      # Attitude in rad / N m: dead zone 0.5 deg; Fig. 19 slope and limit.
+      rules_attitude_6: [0.0087, 1500.0, 1500.0, 0.0, 0.75, 0.015, 0.02, 500.0, 3.0, 2.0, 0.15, 2.0, 50000.0, 3.0]
+      rules_attitude_5: [0.0087, 1575.0, 1575.0, 0.0, 0.75, 0.015, 0.02, 530.0, 3.0, 2.0, 0.15, 2.0, 52500.0, 3.0]
+      rules_attitude_4: [0.0087, 1680.0, 1680.0, 0.0, 0.75, 0.015, 0.02, 560.0, 3.0, 2.0, 0.15, 2.0, 56000.0, 3.0]
       ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
-      altitude_damping: 8000.0    # [N/(m/s)] rate damping of the altitude, added to the rules (0: the rules alone). est.
-      attitude_damping: 8000.0    # [N m/(rad/s)] rate damping of roll and pitch from the gyro, added to the rules (0: the rules alone, 4.1.3). est.
+      altitude_damping: 15000.0   # [N/(m/s)] rate damping of the altitude, every body cycle, added to the rules. est.
+      attitude_damping: 6000.0    # [N m/(rad/s)] roll/pitch rate damping from the gyro, every body cycle. est.
+      altitude_stiffness: 60000.0 # [N/m] altitude error stiffness every body cycle, added to the rules. est.
+      attitude_stiffness: 150000.0 # [N m/rad] roll/pitch error stiffness every body cycle, added to the rules. est.
+      support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
+      lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
-                                  # horizontal position held where each foot landed (6.2)
+                                  # horizontal position held where each foot landed (6.2); position: the baseline,
+                                  # every actuator position-controlled (feet at the altitude reference)
+      velocity_gain: 3000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
+      yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.
       stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
       stabilising_max: 1500.0      # [N] its cap
+    gait:
+      # Walking (6.1, 1.1.4; Halme et al. 1993). est. unless noted.
+      kind: "free"                 # free | tripod | wave
+      cwv_radius: 0.20             # [m] constrained working volume of each foot: a cylinder about machine.nominal_feet
+                                   #     (feet 0.715 m apart along a side: two radii must fit between them)
+      swing_time: 1.0              # [s] lift + transfer + place
+      step_height: 0.12            # [m] clearance above the higher of lift-off and landing
+      search_speed: 0.15           # [m/s] a foot that has not found the ground keeps going down this fast
+      search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
+      duty_horizon: 2.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps
+      placement: 0.7               # [-] landing point ahead of the CWV centre, fraction of the radius
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp
       plane: "force_normal"        # body | terrain | force_normal (4.3.1)

@@ -1,0 +1,183 @@
+"""Gaits for walking with force control (thesis 1.1.4, 4.4, 6.1; Halme et al. 1993).
+
+Which legs step, when, and where their feet go while in the air. The body
+controller asks :meth:`Gait.update` every cycle with the supporting feet,
+the velocity references and a feasibility test of candidate support sets;
+the gait answers with the legs to hold in the air and their foot targets.
+Loading and unloading (the force ramps of 4.4) are the body controller's.
+
+* ``tripod`` and ``wave``: periodic gaits, a fixed order of step groups
+  (tripods {1, 4, 5} / {2, 3, 6}; wave 5, 3, 1, 6, 4, 2 - back to front,
+  left then right);
+* ``free``: after Halme et al. (1993) as summarised in 1.1.4 and 6.1: every
+  supporting foot has a predicted *duty time* to the boundary of its
+  constrained working volume (CWV); the leg closest to zero is lifted first,
+  provided no neighbour is in the air and the legs that stay pass the force
+  distribution check (no upward force, stability margin above the
+  threshold). Legs far from their boundary keep supporting, so a machine
+  that stands still keeps all six feet down.
+
+Swing legs follow a lift - transfer - place trajectory; a foot that has not
+found the ground where it was expected keeps searching downwards (the horse
+of the introduction) until it touches or reaches ``search_depth``.
+Pure numpy; time is passed in.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+__all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'KINDS', 'NEIGHBOURS', 'GROUPS']
+
+KINDS = ('free', 'tripod', 'wave')
+#: Step groups of the periodic gaits, in order.
+GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
+#: Legs whose feet are next to each other (front-back along a side, left-right across).
+NEIGHBOURS = {1: (2, 3), 2: (1, 4), 3: (1, 4, 5), 4: (2, 3, 6), 5: (3, 6), 6: (4, 5)}
+LIFT, TRANSFER = 0.25, 0.75     # phase fractions where lifting ends and placing starts
+
+
+@dataclass
+class GaitParams:
+    kind: str                 # free | tripod | wave
+    cwv_radius: float         # [m] horizontal radius of each foot's CWV around its nominal place
+    swing_time: float         # [s] lift + transfer + place
+    step_height: float        # [m] foot clearance above the higher of lift-off and landing
+    search_speed: float       # [m/s] downward speed of a foot still looking for the ground
+    search_depth: float       # [m] how far below the expected ground a foot searches
+    duty_horizon: float       # [s] free gait: a leg with less duty time than this should step
+    placement: float          # [-] landing point, fraction of the CWV radius ahead of its centre
+
+    @classmethod
+    def from_params(cls, p: dict) -> 'GaitParams':
+        return cls(**{k: p[f'gait.{k}'] for k in cls.__dataclass_fields__})
+
+
+def duty_time(foot_xy, centre_xy, velocity_xy, radius: float) -> float:
+    """Time [s] until a supporting foot moving at ``velocity_xy`` (body frame) leaves its CWV.
+
+    The CWV is a vertical cylinder of ``radius`` about ``centre_xy``; the
+    foot is at ``foot_xy``. Solves |p + v t - c| = r for the positive root;
+    infinite for a foot at rest, zero for a foot already outside.
+    """
+    d = np.asarray(foot_xy, float) - np.asarray(centre_xy, float)
+    v = np.asarray(velocity_xy, float)
+    c = float(d @ d) - radius * radius
+    if c >= 0.0:
+        return 0.0
+    a = float(v @ v)
+    if a < 1e-12:
+        return math.inf
+    b = float(d @ v)
+    return (-b + math.sqrt(b * b - a * c)) / a
+
+
+def foot_velocity(foot, velocity, yaw_rate: float) -> np.ndarray:
+    """Velocity of a ground-fixed foot in the body frame: -(v + w x p), horizontal."""
+    return -(np.asarray(velocity, float)[:2] + yaw_rate * np.array([-foot[1], foot[0]]))
+
+
+@dataclass
+class Swing:
+    """One leg's flight: from ``start`` (lift-off) to ``goal`` (expected landing), body frame."""
+
+    t0: float
+    start: np.ndarray
+    goal: np.ndarray
+
+    def target(self, t: float, p: GaitParams) -> np.ndarray:
+        """Lift - transfer - place (smooth in each part), then search downwards."""
+        s = (t - self.t0) / p.swing_time
+        top = max(self.start[2], self.goal[2]) + p.step_height
+        out = self.start.copy()
+        if s < LIFT:
+            out[2] = self.start[2] + (top - self.start[2]) * _smooth(s / LIFT)
+            return out
+        k = _smooth(min(1.0, (s - LIFT) / (TRANSFER - LIFT)))
+        out[:2] = self.start[:2] + k * (self.goal[:2] - self.start[:2])
+        if s < TRANSFER:
+            out[2] = top
+        elif s < 1.0:
+            out[2] = top + (self.goal[2] - top) * _smooth((s - TRANSFER) / (1.0 - TRANSFER))
+        else:                                   # not on the ground yet: keep going down
+            out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (t - self.t0 - p.swing_time))
+        return out
+
+
+def _smooth(x: float) -> float:
+    x = min(1.0, max(0.0, x))
+    return x * x * (3.0 - 2.0 * x)
+
+
+class Gait:
+    """Step sequencing and swing trajectories for six legs."""
+
+    def __init__(self, params: GaitParams, centres: np.ndarray):
+        if params.kind not in KINDS:
+            raise ValueError(f'unknown gait {params.kind!r}; expected one of {", ".join(KINDS)}')
+        self.p = params
+        self.centres = np.asarray(centres, float).reshape(6, 3)
+        self.swings: dict[int, Swing] = {}
+        self._group = 0
+        self.duty: dict[int, float] = {}
+
+    def reset(self) -> None:
+        self.swings.clear()
+        self._group = 0
+
+    def goal(self, leg: int, velocity, yaw_rate: float, ground_z: float) -> np.ndarray:
+        """Landing point: ``placement`` of the CWV radius ahead of its centre along the body's motion."""
+        c = self.centres[leg - 1].copy()
+        v = -foot_velocity(c, velocity, yaw_rate)
+        n = float(np.linalg.norm(v))
+        if n > 1e-6:
+            c[:2] += self.p.placement * self.p.cwv_radius * v / n
+        c[2] = ground_z
+        return c
+
+    def update(self, t: float, feet: dict[int, np.ndarray], contact: dict[int, bool], velocity, yaw_rate: float,
+               moving: bool, can_lift: Callable[[list[int]], bool], unload_time: float = 0.0) -> dict[int, np.ndarray]:
+        """Legs in the air now and their foot targets (body frame).
+
+        ``feet``: every leg's foot position; ``contact``: its ground contact;
+        ``moving``: the operator wants motion (otherwise no new step starts);
+        ``can_lift(legs)``: True when the other legs can carry the body
+        without these (the body controller's distribution check);
+        ``unload_time``: a new swing leaves the ground this much later (4.4 ramp).
+        """
+        self._land(t, contact)
+        support = [i for i in feet if i not in self.swings and contact.get(i, False)]
+        ground = float(np.mean([feet[i][2] for i in support])) if support else -0.61
+        self.duty = {i: duty_time(feet[i][:2], self.centres[i - 1][:2], foot_velocity(feet[i], velocity, yaw_rate),
+                                  self.p.cwv_radius) for i in support}
+        if moving and support:
+            for legs in self._candidates(support):
+                if can_lift(list(legs)):
+                    for i in legs:
+                        self.swings[i] = Swing(t + unload_time, feet[i].copy(),
+                                               self.goal(i, velocity, yaw_rate, ground))
+                    if self.p.kind != 'free':
+                        self._group = (self._group + 1) % len(GROUPS[self.p.kind])
+                    break
+        return {i: s.target(t, self.p) for i, s in self.swings.items()}
+
+    def _land(self, t: float, contact: dict[int, bool]) -> None:
+        """A swinging foot that touches after lifting off has landed."""
+        for i, s in list(self.swings.items()):
+            if contact.get(i, False) and (t - s.t0) >= LIFT * self.p.swing_time:
+                del self.swings[i]
+
+    def _candidates(self, support: list[int]):
+        """Step groups to try now, best first."""
+        if self.p.kind != 'free':
+            if self.swings:
+                return []                                   # periodic: one group at a time
+            group = GROUPS[self.p.kind][self._group]
+            return [group] if all(i in support for i in group) else []
+        busy = set(self.swings)
+        order = sorted(support, key=lambda i: self.duty[i])
+        return [(i,) for i in order if self.duty[i] < self.p.duty_horizon
+                and not busy.intersection(NEIGHBOURS[i])]
