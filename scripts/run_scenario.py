@@ -23,7 +23,7 @@ import rclpy
 import yaml
 
 from mecant_bringup import analysis as A
-from mecant_bringup.graph import MachineGraph
+from mecant_bringup.graph import record_run
 from mecant_bringup.processes import start_graph, stop_graph
 from mecant_bringup.recorder import BagRecorder
 from mecant_bringup.runs import RunDriver, RunError, available_runs, load_run
@@ -41,18 +41,12 @@ def progress(t: float, total: float, width: int = 40) -> None:
 
 
 def in_process(run, args, bag: pathlib.Path) -> float:
-    with MachineGraph(run.scenario, args.seed, args.gui, overrides=args.set) as g:
-        helper = g.helper('run_driver')
-        driver = RunDriver(helper, run)
-        recorder = BagRecorder(helper, bag)
-        try:
-            wall = g.run(args.duration, 1.0 if args.realtime else 0.0,
-                         on_tick=lambda t: (driver.tick(t), progress(t, args.duration)), tick_period=0.01)
-        finally:
-            recorder.close()
-        for line in driver.log:
-            print(f'  {line}')
-        return wall
+    wall, log = record_run(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
+                           real_time_factor=1.0 if args.realtime else 0.0,
+                           progress=lambda t: progress(t, args.duration))
+    for line in log:
+        print(f'  {line}')
+    return wall
 
 
 def multi_process(run, args, bag: pathlib.Path) -> float:

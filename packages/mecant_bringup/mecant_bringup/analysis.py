@@ -43,6 +43,10 @@ class Series:
     cmd: dict = field(default_factory=dict)          # leg -> (n, 3) force orders
     true_t: dict = field(default_factory=dict)
     true: dict = field(default_factory=dict)         # leg -> (n, 3) true foot force, base_link
+    leg_joints: dict = field(default_factory=dict)   # leg -> (n, 3) s_r, s_v, alpha
+    leg_act: dict = field(default_factory=dict)      # leg -> (n, 3) estimated actuator forces
+    leg_foot: dict = field(default_factory=dict)     # leg -> (n, 3) foot position, body frame
+    support: list = field(default_factory=list)      # per body/state sample: supporting leg ids
     sink_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     sinkage: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
     topics: dict = field(default_factory=dict)       # topic -> message count
@@ -87,6 +91,7 @@ def read_bag(path: str | pathlib.Path) -> Series:
         s.body_t = np.array([t for t, _ in body])
         s.altitude_ref = np.array([m.altitude_reference for _, m in body])
         s.deadman = np.array([m.deadman for _, m in body])
+        s.support = [list(m.support_legs) for _, m in body]
     wrench = topic('/body/wrench_reference')
     if wrench:
         s.wrench_t = np.array([t for t, _ in wrench])
@@ -97,6 +102,9 @@ def read_bag(path: str | pathlib.Path) -> Series:
         if st:
             s.leg_t[i] = np.array([t for t, _ in st])
             s.leg_est[i] = np.array([[m.foot_force.x, m.foot_force.y, m.foot_force.z] for _, m in st])
+            s.leg_joints[i] = np.array([list(m.joint_position) for _, m in st])
+            s.leg_act[i] = np.array([list(m.actuator_force) for _, m in st])
+            s.leg_foot[i] = np.array([[m.foot_position.x, m.foot_position.y, m.foot_position.z] for _, m in st])
         cm = topic(f'/leg_{i}/command')
         if cm:
             s.cmd_t[i] = np.array([t for t, _ in cm])
@@ -254,7 +262,80 @@ def utility_pull(s: Series, settle: float) -> dict:
     return out
 
 
-METRICS = {'attitude_recovery': attitude_recovery, 'altitude_steps': altitude_steps, 'force_sum': force_sum,
+BELLY_CLEARANCE = 0.03   # [m] body origin within this of its lying altitude counts as a belly contact
+LOADED = 500.0           # [N] feet carrying at least this count for the tangential/normal ratio
+
+
+def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict[str, float]:
+    """Issue 7's walking figures from the truth topics and leg states (after ``settle``).
+
+    RMS and maximum |roll|, |pitch| [deg]; RMS altitude error [m]; mean
+    interaction force sum_i |F_h,i| - |sum_i F_h,i| [N] (horizontal force the
+    feet spend against each other); actuator energy sum of integral |F v| over
+    the 18 actuators [J] (Eq. 8); maximum tangential/normal ratio of loaded
+    feet; belly contacts; achieved speed [m/s].
+    """
+    w = s.t >= settle
+    t = s.t[w]
+    out = {'rms_roll': math.degrees(float(np.sqrt(np.mean(s.roll[w] ** 2)))),
+           'rms_pitch': math.degrees(float(np.sqrt(np.mean(s.pitch[w] ** 2)))),
+           'max_attitude': math.degrees(float(max(np.max(np.abs(s.roll[w])), np.max(np.abs(s.pitch[w])))))}
+    ref = np.interp(t, s.body_t, s.altitude_ref) if len(s.body_t) else np.full(len(t), 0.61)
+    out['altitude_error'] = float(np.sqrt(np.mean((s.altitude[w] - ref) ** 2)))
+    low = s.altitude[w] < belly_altitude + BELLY_CLEARANCE
+    out['belly_contacts'] = float(np.sum(low[1:] & ~low[:-1]) + (1 if len(low) and low[0] else 0))
+    dist = float(np.linalg.norm(s.xy[w][-1] - s.xy[w][0])) if w.sum() > 1 else 0.0
+    out['speed'] = dist / max(1e-9, t[-1] - t[0]) if len(t) > 1 else 0.0
+    legs = [i for i in range(1, 7) if i in s.true]
+    if legs:
+        n = min(len(s.true[i]) for i in legs)
+        tt = s.true_t[legs[0]][:n]
+        f = np.stack([s.true[i][:n] for i in legs])[:, tt >= settle]          # (legs, n, 3)
+        h = f[:, :, :2]
+        out['interaction_force'] = float(np.mean(np.linalg.norm(h, axis=2).sum(0) - np.linalg.norm(h.sum(0), axis=1)))
+        fn = f[:, :, 2]
+        loaded = fn >= LOADED
+        ratio = np.linalg.norm(h, axis=2)[loaded] / fn[loaded]
+        out['max_slip_ratio'] = float(np.max(ratio)) if ratio.size else 0.0
+    energy = 0.0
+    for i in s.leg_joints:
+        lt = s.leg_t[i]
+        k = lt >= settle
+        if k.sum() < 2:
+            continue
+        v = np.diff(s.leg_joints[i][k], axis=0) / np.diff(lt[k])[:, None]
+        energy += float(np.sum(np.abs(s.leg_act[i][k][1:] * v) * np.diff(lt[k])[:, None]))
+    out['energy'] = energy
+    return out
+
+
+def walking(s: Series, settle: float) -> dict:
+    """No fall and no belly contact; the figures of :func:`walk_figures` printed alongside."""
+    f = walk_figures(s, settle)
+    text = (f'RMS roll {f["rms_roll"]:.2f} deg, pitch {f["rms_pitch"]:.2f} deg, max {f["max_attitude"]:.1f} deg; '
+            f'altitude RMS {1e3 * f["altitude_error"]:.0f} mm; interaction {f.get("interaction_force", 0):.0f} N; '
+            f'energy {f["energy"] / 1e3:.1f} kJ; speed {f["speed"]:.3f} m/s')
+    return {'belly_contacts': _row(f['belly_contacts'], 0.0, f['belly_contacts'] == 0 and f['max_attitude'] < 20,
+                                   text)}
+
+
+def walk_speed(s: Series, settle: float) -> dict:
+    v = walk_figures(s, settle)['speed']
+    return {'walk_speed': _row(v, 0.1, v >= 0.1, f'{v:.3f} m/s over the ground (at least 0.1)')}
+
+
+def slip_ratio(s: Series, settle: float) -> dict:
+    r = walk_figures(s, settle).get('max_slip_ratio', math.inf)
+    return {'max_slip_ratio': _row(r, 0.4, r < 0.4, f'max |F_t| / F_n {r:.2f} of feet carrying >= {LOADED:.0f} N')}
+
+
+def walk_attitude(s: Series, settle: float) -> dict:
+    a = walk_figures(s, settle)['max_attitude']
+    return {'walk_attitude': _row(a, 3.0, a <= 3.0, f'|roll|, |pitch| up to {a:.1f} deg (limit 3)')}
+
+
+METRICS = {'walking': walking, 'walk_speed': walk_speed, 'slip_ratio': slip_ratio, 'walk_attitude': walk_attitude,
+           'attitude_recovery': attitude_recovery, 'altitude_steps': altitude_steps, 'force_sum': force_sum,
            'support_release': support_release, 'soft_soil': soft_soil, 'stand_up': stand_up,
            'attitude_hold': attitude_hold, 'utility_pull': utility_pull}
 

@@ -26,7 +26,7 @@ from mecant_body_ctrl.node import BodyControllerNode
 from mecant_leg_ctrl.node import LegControllerNode
 from mecant_sim.node import SimulatorNode, spin_until
 
-__all__ = ['MachineGraph']
+__all__ = ['MachineGraph', 'record_run']
 
 
 def _sim_time() -> list[Parameter]:
@@ -104,3 +104,24 @@ class MachineGraph:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def record_run(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
+               overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
+               progress: Callable[[float], None] | None = None) -> tuple[float, list[str]]:
+    """Play ``run`` (a :class:`mecant_bringup.runs.Run`) on a fresh in-process graph, recording ``bag``.
+
+    Returns (wall seconds, the driver's log of service answers).
+    """
+    from .recorder import BagRecorder
+    from .runs import RunDriver
+    with MachineGraph(run.scenario, seed, gui, overrides=overrides) as g:
+        helper = g.helper('run_driver')
+        driver = RunDriver(helper, run)
+        recorder = BagRecorder(helper, bag)
+        try:
+            wall = g.run(duration or run.duration, real_time_factor,
+                         on_tick=lambda t: (driver.tick(t), progress and progress(t)), tick_period=0.01)
+        finally:
+            recorder.close()
+        return wall, driver.log

@@ -1,0 +1,33 @@
+"""Walking closed loop (issue 7) on the offline machine: same modules as the graph, deterministic."""
+import numpy as np
+
+from mecant_body_ctrl.controller import Operator
+from mecant_bringup.offline import OfflineMachine
+from mecant_leg_ctrl import params
+
+
+def walk(scheme: str, seconds: float, scenario='flat', speed=0.1):
+    p = params.load(overrides={'body_control.leg_mode': scheme})
+    m = OfflineMachine(p, scenario)
+    m.body.set_mode('walk')
+    m.operator = Operator(velocity=np.array([speed, 0.0, 0.0]), deadman=True)
+    rec, steps = [], set()
+
+    def each(t):
+        tr = m.sim.truth()
+        rec.append((tr.position[0], tr.altitude, tr.roll, tr.pitch))
+        steps.update(m.body.gait.swings)
+    try:
+        m.run(seconds, each)
+    finally:
+        m.close()
+    return np.array(rec), steps, m
+
+
+def test_full_force_control_walks_forward_without_touching_the_belly():
+    # The decomposed scheme still pitches away while walking (docs/WALKING.md): not tested yet.
+    r, steps, _ = walk('support', 15.0)
+    assert r[-1, 0] > 0.2                                   # moved forward
+    assert steps == set(range(1, 7))                         # every leg stepped
+    assert r[:, 1].min() > params.load()['machine.belly_altitude'] + 0.05
+    assert np.degrees(np.abs(r[:, 2:]).max()) < 10.0
