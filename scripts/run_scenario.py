@@ -2,7 +2,7 @@
 """Run a closed-loop MECANT I scenario: simulator, six leg controllers, body controller (the main job).
 
     python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes] [--seed N] [--realtime]
-                                        [--set body_control.attitude_damping=3000 ...]
+                                        [--set body_control.altitude_damping=3000 ...]
 
 Runs the named run of ``packages/mecant_bringup/runs/`` (or a path to your
 own run file) to its end with a progress bar, records every topic to a

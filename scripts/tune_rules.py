@@ -39,13 +39,13 @@ def with_candidate(p: dict, x: dict) -> dict:
         alt[1], alt[2] = x['alt_acc'] * f, 0.67 * x['alt_acc'] * f
         alt[5], alt[7], alt[12] = x['alt_bd'], x['alt_bf'] * f, x['alt_slope'] * f
         q[f'body_control.rules_attitude_{n}'], q[f'body_control.rules_altitude_{n}'] = att, alt
-    q['body_control.attitude_damping'], q['body_control.altitude_damping'] = x['att_d'], x['alt_d']
+    q['body_control.attitude_damping'], q['body_control.altitude_damping'] = [x['att_d'], x['att_d']], x['alt_d']
     return q
 
 
 def current(p: dict) -> dict:
     att, alt = p['body_control.rules_attitude_6'], p['body_control.rules_altitude_6']
-    return dict(att_acc=att[1], att_slope=att[12], att_bd=att[5], att_bf=att[7], att_d=p['body_control.attitude_damping'],
+    return dict(att_acc=att[1], att_slope=att[12], att_bd=att[5], att_bf=att[7], att_d=p['body_control.attitude_damping'][0],
                 alt_acc=alt[1], alt_bd=alt[5], alt_bf=alt[7], alt_slope=alt[12], alt_d=p['body_control.altitude_damping'])
 
 

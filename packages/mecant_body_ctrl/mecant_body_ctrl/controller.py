@@ -124,10 +124,13 @@ class BodyController:
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
         self._last_wrench = np.zeros(6)
-        self._anchors: dict[int, np.ndarray] = {}
+        self._anchors: dict[int, np.ndarray] = {}           # leg -> foot place, path frame (6.2)
+        self._to_body = np.eye(3)
+        self._feet_z: dict[int, float] = {}
         self._attitude: np.ndarray | None = None
         self._alt_prev: float | None = None
         self._alt_rate = 0.0
+        self._alt_target: float | None = None
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
@@ -232,8 +235,8 @@ class BodyController:
         return min(1.0, (t - self._loading.get(leg, t)) / ramp)
 
     def ramping(self) -> bool:
-        return bool(self._loading) or any(i in self._support_before for i in self.lifted
-                                          if self._support_before is not None)
+        """A loading or unloading ramp is running (a lifted leg still in the support)."""
+        return bool(self._loading) or any(i in (self._support_before or ()) for i in self.lifted)
 
     def _rule_set(self, n: int) -> list[R.RuleController]:
         key = 6 if n >= 6 else 5 if n == 5 else 4
@@ -347,9 +350,9 @@ class BodyController:
         dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
         self._last_t = t
         support = self.support_set(t, legs)
-        self._update_anchors(legs, support, dt)
         msgs: list[str] = []
         f_roll, f_pitch = self._fuse(self._filters[0](roll), self._filters[1](pitch), gyro, dt)
+        self._update_anchors(legs, support, dt, f_roll, f_pitch)
         roll, pitch = f_roll, f_pitch
         if len(support) < 3:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
@@ -384,10 +387,15 @@ class BodyController:
             self._alt_rate += 0.3 * ((alt - self._alt_prev) / dt - self._alt_rate)
         self._alt_prev = alt
         bc = 'body_control.'
-        corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self.altitude_ref - alt)
+        # The spring pulls towards the reference moved at most max_speed[z] per second, so an
+        # operator's step becomes a ramp instead of a force step the legs cannot follow at once.
+        vz = self.p['body_control.max_speed'][2] * dt
+        self._alt_target = alt if self._alt_target is None else self._alt_target
+        self._alt_target += float(np.clip(self.altitude_ref - self._alt_target, -vz, vz))
+        corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - alt)
                     - self.p[bc + 'altitude_damping'] * self._alt_rate) * up
-        corr[3:5] = (self._rule_out[1:] - self.p[bc + 'attitude_stiffness'] * np.array([f_roll, f_pitch])
-                     - self.p[bc + 'attitude_damping'] * gyro[:2])
+        corr[3:5] = (self._rule_out[1:] - np.asarray(self.p[bc + 'attitude_stiffness']) * np.array([f_roll, f_pitch])
+                     - np.asarray(self.p[bc + 'attitude_damping']) * gyro[:2])
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed
@@ -479,33 +487,41 @@ class BodyController:
         return sorted(i for i, leg in legs.items() if i not in support and i not in self.lifted
                       and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and not leg.contact)
 
-    def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float) -> None:
+    def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float,
+                        roll: float, pitch: float) -> None:
         """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.
 
-        In motion mode the places move against the body's velocity and yaw
-        rate references, so the body sways and turns over its feet.
+        The places are kept in the path frame (level, 4.1.3), so a body that
+        rolls or pitches over its feet does not drag them along with it. In
+        motion and walk modes they move against the body's velocity and yaw
+        rate references, so the body sways, turns and walks over its feet.
         """
         both = [i for i in support if i in self._feet_before]
         if both:   # the body moves against its ground-fixed feet: odometry for the velocity feedback
             step = np.mean([legs[i].foot[:2] - self._feet_before[i] for i in both], axis=0)
             self.velocity_estimate += 0.3 * (-step / dt - self.velocity_estimate)
         self._feet_before = {i: legs[i].foot[:2].copy() for i in support}
-        self._anchors = {i: self._anchors.get(i, legs[i].foot.copy()) for i in support}
+        self._to_body = R.path_to_body(roll, pitch)
+        self._feet_z = {i: float(legs[i].foot[2]) for i in support}
+        self._anchors = {i: self._anchors.get(i, self._to_body.T @ legs[i].foot) for i in support}
         if self.mode in ('motion', 'walk'):
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
             for a in self._anchors.values():
                 a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
 
     def foot_targets(self) -> dict[int, np.ndarray]:
-        """Support-leg position targets: decomposed (6.2) and the position-control baseline.
+        """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.
 
-        The baseline holds every foot at the altitude reference below the body,
-        as the machine stood before force control: no force feedback at all.
+        Decomposed: the anchor's place at the foot's present height (only the
+        horizontal actuators follow it). The baseline holds every foot at the
+        altitude reference below the body, as the machine stood before force
+        control: no force feedback at all.
         """
-        out = {i: a.copy() for i, a in self._anchors.items()}
-        if self.leg_mode == 'position':
-            for a in out.values():
-                a[2] = -self.altitude_ref
+        out = {}
+        for i, a in self._anchors.items():
+            target = self._to_body @ a
+            target[2] = -self.altitude_ref if self.leg_mode == 'position' else self._feet_z[i]
+            out[i] = target
         return out
 
     def _hold(self, t0, support, roll, pitch, msgs) -> BodyOutput:

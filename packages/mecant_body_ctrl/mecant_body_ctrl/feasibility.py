@@ -17,9 +17,10 @@ import numpy as np
 from .distribution import plane_rotation, terrain_normal_from_feet
 
 __all__ = ['Feasibility', 'assess', 'stability_margin', 'support_centre', 'feasible_distribution',
-           'OPERATOR_SCALES']
+           'SCALE_STEPS']
 
-OPERATOR_SCALES = (1.0, 0.75, 0.5, 0.25, 0.0)
+#: Bisection steps for the largest feasible operator share (resolution 2**-SCALE_STEPS).
+SCALE_STEPS = 6
 
 
 @dataclass
@@ -106,7 +107,7 @@ def assess(feet, forces, *, mu: float, min_normal: float, terrain_normal=None, c
 
 def feasible_distribution(distribute: Callable, feet, base_wrench, operator_wrench, check: Callable,
                           cg_xy=(0.0, 0.0), stabilising_gain: float = 5000.0, stabilising_max: float = 1500.0):
-    """Distribute ``base + s * operator``, lowering s until ``check`` passes (4.3).
+    """Distribute ``base + s * operator`` with the largest share s in [0, 1] that ``check`` passes (4.3).
 
     ``distribute(feet, wrench) -> forces``; ``check(feet, forces) -> Feasibility``.
     When even s = 0 fails, a stabilising horizontal force from the cg towards
@@ -117,12 +118,27 @@ def feasible_distribution(distribute: Callable, feet, base_wrench, operator_wren
     """
     base = np.asarray(base_wrench, float)
     oper = np.asarray(operator_wrench, float)
-    for scale in OPERATOR_SCALES:
+
+    def attempt(scale):
         wrench = base + scale * oper
         forces = distribute(feet, wrench)
-        result = check(feet, forces)
-        if result.feasible:
-            return forces, wrench, result, scale, np.zeros(3)
+        return forces, wrench, check(feet, forces), scale, np.zeros(3)
+    best = attempt(1.0)
+    if best[2].feasible:
+        return best
+    zero = attempt(0.0)
+    if zero[2].feasible:
+        # Feasible shares form an interval [0, s*] for a distribution linear in the wrench
+        # (constraints convex in s): bisect for s*, keeping the best feasible result.
+        best, lo, hi = zero, 0.0, 1.0
+        for _ in range(SCALE_STEPS):
+            mid = 0.5 * (lo + hi)
+            trial = attempt(mid)
+            if trial[2].feasible:
+                best, lo = trial, mid
+            else:
+                hi = mid
+        return best
     towards = support_centre(feet) - np.asarray(cg_xy, float)
     stab = stabilising_gain * towards
     norm = np.linalg.norm(stab)

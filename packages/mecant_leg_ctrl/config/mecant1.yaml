@@ -139,9 +139,9 @@
       rules_attitude_4: [0.0087, 1680.0, 1680.0, 0.0, 0.75, 0.015, 0.02, 560.0, 3.0, 2.0, 0.15, 2.0, 56000.0, 3.0]
       ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
       altitude_damping: 15000.0   # [N/(m/s)] rate damping of the altitude, every body cycle, added to the rules. est.
-      attitude_damping: 6000.0    # [N m/(rad/s)] roll/pitch rate damping from the gyro, every body cycle. est.
+      attitude_damping: [6000.0, 6000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.
       altitude_stiffness: 60000.0 # [N/m] altitude error stiffness every body cycle, added to the rules. est.
-      attitude_stiffness: 150000.0 # [N m/rad] roll/pitch error stiffness every body cycle, added to the rules. est.
+      attitude_stiffness: [150000.0, 150000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)

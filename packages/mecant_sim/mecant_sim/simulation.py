@@ -105,7 +105,7 @@ class Simulation:
         self.t = 0.0
         self.contacts = [FootContact() for _ in range(6)]
         self.foot_force = np.zeros((6, 3))
-        self.push: tuple[np.ndarray, np.ndarray, float] | None = None
+        self.pushes: list[tuple[np.ndarray, np.ndarray, float]] = []   # (force, offset, until)
         self.voltage = np.zeros(18)            # what the DA converters hold
         self.stamp = np.full(18, -np.inf)      # when each was written
         self.pending: list[tuple[float, int, np.ndarray]] = []   # (due, leg index, voltages) delayed writes
@@ -274,13 +274,16 @@ class Simulation:
         patch.scale = scale
 
     def apply_push(self, force, offset, duration: float) -> None:
-        """External force on the body (world frame, applied at ``offset`` in the body frame)."""
+        """External force on the body (world frame, applied at ``offset`` in the body frame).
+
+        Pushes add up: two opposite forces at opposite offsets make a pure couple.
+        """
         if not (math.isfinite(duration) and 0.0 < duration <= 60.0):
             raise ValueError(f'duration: {duration!r} s outside (0, 60]')
         f, o = np.asarray(force, float), np.asarray(offset, float)
         if not (np.all(np.isfinite(f)) and np.all(np.isfinite(o))) or np.linalg.norm(f) > 1e5:
             raise ValueError(f'force: {f.tolist()} N is not finite or beyond 1e5 N')
-        self.push = (f, o, self.t + duration)
+        self.pushes.append((f, o, self.t + duration))
 
     # -- stepping -----------------------------------------------------------
     def step(self, n: int = 1) -> None:
@@ -321,14 +324,12 @@ class Simulation:
 
     def _apply_push_and_rope(self):
         bc = self.bc
-        if self.push is not None:
-            f, o, until = self.push
-            if self.t < until:
-                pos, orn = bc.getBasePositionAndOrientation(self.body)
+        self.pushes = [push for push in self.pushes if self.t < push[2]]
+        if self.pushes:
+            pos, orn = bc.getBasePositionAndOrientation(self.body)
+            for f, o, _ in self.pushes:
                 bc.applyExternalForce(self.body, -1, f.tolist(), (np.array(pos) + _rot(orn) @ o).tolist(),
                                       pybullet.WORLD_FRAME)
-            else:
-                self.push = None
         if self.sledge is not None:
             pos, orn = bc.getBasePositionAndOrientation(self.body)
             attach = np.array(pos) + _rot(orn) @ np.array(self.rope.attach)
