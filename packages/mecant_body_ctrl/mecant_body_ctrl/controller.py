@@ -131,6 +131,7 @@ class BodyController:
         self._alt_prev: float | None = None
         self._alt_rate = 0.0
         self._alt_target: float | None = None
+        self._alt_support: list[int] = []
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
@@ -359,6 +360,11 @@ class BodyController:
         feet = np.array([legs[i].foot for i in support])
         joints = np.array([legs[i].joints for i in support])
         alt = self.altitude(feet, roll, pitch)
+        if support != self._alt_support:
+            # The altitude is over the supporting feet: a new support set moves it at once. Its
+            # rates restart here, and the spring's ramp starts from where the body is.
+            self._alt_support = support
+            self._alt_target = self._alt_prev = self._last_alt = alt
         rules = self._rule_set(len(support))
         if self._next_rule is None or t >= self._next_rule - 1e-9:
             rp = self.p['body_control.rule_period']
@@ -390,7 +396,6 @@ class BodyController:
         # The spring pulls towards the reference moved at most max_speed[z] per second, so an
         # operator's step becomes a ramp instead of a force step the legs cannot follow at once.
         vz = self.p['body_control.max_speed'][2] * dt
-        self._alt_target = alt if self._alt_target is None else self._alt_target
         self._alt_target += float(np.clip(self.altitude_ref - self._alt_target, -vz, vz))
         corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - alt)
                     - self.p[bc + 'altitude_damping'] * self._alt_rate) * up

@@ -96,6 +96,7 @@ class LegController:
         self.dt = p['leg_control.servo_period']
         self.margin = p['leg.end_of_stroke_margin']
         self.contact_force = p['leg_control.contact_force']
+        self.k_leg = np.asarray(p['hydraulics.leg_stiffness'], float)
         self.kx = np.asarray(p['leg_control.position_gain'], float)
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
@@ -230,7 +231,9 @@ class LegController:
     def _report(self, status: Status, joints, est):
         status.joints = joints.copy()
         status.actuator_force = est
-        status.foot_position = self.hip + K.forward(joints, self.geo)
+        # The potentiometers measure the pistons; the leg structure between piston and foot
+        # gives under the load (k_leg, Fig. 38): the foot is where the loaded joints put it.
+        status.foot_position = self.hip + K.forward(joints - est / self.k_leg, self.geo)
         status.foot_force = K.foot_force(joints, est, self.geo)
         if est[1] > self.contact_force:
             self.contact = True

@@ -48,7 +48,11 @@ def test_support_force_error_drives_the_vertical_valve_open(leg):
 def test_state_reports_foot_in_the_body_frame(leg):
     q = np.array([0.15, 0.1, np.pi / 2])
     _, st = leg.step(0.0, reading(0.0, joints=q), support(0.0))
-    assert st.foot_position == pytest.approx(leg.hip + K.forward(q))
+    # the structure gives under the 2 kN on the vertical piston (k_leg, Fig. 38): the foot is lower
+    assert st.foot_position == pytest.approx(leg.hip + K.forward(q - st.actuator_force / leg.k_leg))
+    unloaded = leg.hip + K.forward(q)
+    assert st.foot_position[2] - unloaded[2] == pytest.approx(abs(K.LegGeometry().k_v) * 2000.0 / leg.k_leg[1],
+                                                              rel=0.05)
 
 
 @pytest.mark.parametrize('bad, field', [
