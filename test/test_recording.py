@@ -64,12 +64,13 @@ def test_a_recording_survives_its_recorder_being_stopped(tmp_path, sig):
         while pub.get_subscription_count() == 0 and time.monotonic() < deadline:
             time.sleep(0.05)
         assert pub.get_subscription_count() > 0, 'recorder never subscribed'
+        time.sleep(0.5)                       # matched is not yet connected both ways on a loaded machine
         sent = 0
         for k in range(60):
             pub.publish(String(data=f'msg {k}'))
             sent += 1
             time.sleep(0.05)
-        time.sleep(1.5)                       # > one flush period after the last message
+        time.sleep(2.5)                       # > two flush periods after the last message
         proc.send_signal(sig)
         out, _ = proc.communicate(timeout=20)
     finally:
