@@ -38,6 +38,7 @@ class LegInput:
     stamp: float                # [s] sim time of the state
     contact: bool = True
     fault: int = 0
+    force: np.ndarray = field(default_factory=lambda: np.zeros(3))   # estimated ground force on the foot, body frame
 
 
 @dataclass
@@ -127,6 +128,7 @@ class BodyController:
         self._anchors: dict[int, np.ndarray] = {}           # leg -> foot place, path frame (6.2)
         self._to_body = np.eye(3)
         self._feet_z: dict[int, float] = {}
+        self._thrust: dict[int, np.ndarray] = {}
         self._attitude: np.ndarray | None = None
         self._alt_prev: float | None = None
         self._alt_rate = 0.0
@@ -141,6 +143,7 @@ class BodyController:
         self._support_before: set[int] | None = None
         self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']))
         self._gait_targets: dict[int, np.ndarray] = {}
+        self._held = False
         self._feet_before: dict[int, np.ndarray] = {}
         self.velocity_estimate = np.zeros(2)
 
@@ -256,7 +259,10 @@ class BodyController:
         path = feet @ R.path_to_body(roll, pitch)      # body -> path: multiply by R^T on the left
         return float(-path[:, 2].mean())
 
-    def _distribute(self, feet, wrench, joints):
+    def _distribute(self, feet, wrench, joints, thrust=None):
+        """The chosen distribution; decomposed (6.2), the vertical forces for the measured thrusts."""
+        if self.leg_mode == 'decomposed' and thrust is not None:
+            return D.vertical_with_thrust(feet, wrench, thrust)
         if self.method == 'pseudoinverse':
             return D.pseudoinverse(feet, wrench)
         if self.method == 'two_phase':
@@ -290,6 +296,7 @@ class BodyController:
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
         out.swing = self._swing_targets(legs, out.support)
+        self._held = out.held
         return out
 
     def _walk(self, t: float, legs: dict[int, LegInput]) -> None:
@@ -297,6 +304,10 @@ class BodyController:
         timeout = self.p['body_control.stale_leg_timeout']
         fresh = {i: leg for i, leg in legs.items() if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS}
         moving = bool(np.linalg.norm(self._velocity[:2]) > 1e-3 or abs(self._rate[2]) > 1e-3)
+        if self._held:            # the last cycle could not carry the body: feet down, no new step
+            ground = [leg.foot[2] for i, leg in fresh.items() if i not in self.gait.swings and leg.contact]
+            self.gait.land_now(t, float(np.mean(ground)) if ground else -self.altitude_ref)
+            moving = False
         targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
                                    {i: leg.contact for i, leg in fresh.items()}, self._velocity, self._rate[2],
                                    moving, lambda lift: self.can_lift(fresh, lift),
@@ -322,7 +333,7 @@ class BodyController:
             return False
         base = R.gravity_wrench(R.gravity_direction(0.0, 0.0), self.mass, self.g, self.cg)
         try:
-            forces = self._distribute(feet, base, joints)
+            forces = self._distribute(feet, base, joints, self._thrusts(stay))
         except (InfeasibleDistribution, ValueError):
             return False
         return not self._check(feet, forces, joints, self.cg[:2]).upward_force
@@ -412,9 +423,11 @@ class BodyController:
         cg_xy = self.cg[:2]
         failed = []
 
-        def distribute(f, w, j=joints):
+        thrust = self._thrusts(support)
+
+        def distribute(f, w, j=joints, h=thrust):
             try:
-                return self._distribute(f, w, j)
+                return self._distribute(f, w, j, h)
             except (InfeasibleDistribution, ValueError) as exc:   # ValueError: e.g. collinear feet
                 failed.append(str(exc))
                 return None
@@ -439,14 +452,14 @@ class BodyController:
             feas.change_support_set = True
             out.feasibility = feas
             return out
-        forces = self._ramp(t, support, feet, joints, forces, wrench, distribute, check)
+        forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, distribute, check)
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
                           tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages,
                           positions=self.foot_targets())
 
-    def _ramp(self, t, support, feet, joints, forces, wrench, distribute, check) -> np.ndarray:
+    def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
         """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time.
 
         ``F_rest`` is the distribution without the ramping legs; both give
@@ -457,7 +470,7 @@ class BodyController:
         if not moving:
             return forces
         stay = [k for k in range(len(support)) if k not in moving]
-        rest = distribute(feet[stay], wrench, joints[stay]) if len(stay) >= 3 else None
+        rest = distribute(feet[stay], wrench, joints[stay], thrust[stay]) if len(stay) >= 3 else None
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
             for k in moving:
                 if support[k] in self.lifted:
@@ -506,6 +519,8 @@ class BodyController:
             step = np.mean([legs[i].foot[:2] - self._feet_before[i] for i in both], axis=0)
             self.velocity_estimate += 0.3 * (-step / dt - self.velocity_estimate)
         self._feet_before = {i: legs[i].foot[:2].copy() for i in support}
+        a = self.p['body_control.thrust_filter']      # measured and filtered horizontal thrusts (6.2)
+        self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
         self._to_body = R.path_to_body(roll, pitch)
         self._feet_z = {i: float(legs[i].foot[2]) for i in support}
         self._anchors = {i: self._anchors.get(i, self._to_body.T @ legs[i].foot) for i in support}
@@ -513,6 +528,10 @@ class BodyController:
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
             for a in self._anchors.values():
                 a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
+
+    def _thrusts(self, legs: list[int]) -> np.ndarray:
+        """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""
+        return np.array([self._thrust.get(i, np.zeros(2)) for i in legs]).reshape(len(legs), 2)
 
     def foot_targets(self) -> dict[int, np.ndarray]:
         """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.

@@ -24,7 +24,7 @@ import numpy as np
 from .errors import InfeasibleDistribution
 
 __all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant', 'plane_rotation',
-           'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs']
+           'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs', 'vertical_with_thrust']
 
 PLANES = ('body', 'terrain', 'force_normal')
 
@@ -204,6 +204,29 @@ def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndar
     fz = _vertical(x, y, sums, w[2], tx, ty)
     forces = np.array([fx, fy, fz]).T
     return forces if rot is None else forces @ rot     # P^-1 = P^T (Eq. 55)
+
+
+def vertical_with_thrust(feet, wrench, thrust) -> np.ndarray:
+    """Decomposed control (6.2): vertical forces for the measured horizontal thrusts.
+
+    The horizontal actuators are position-controlled, so their forces are
+    what they are: ``thrust`` (N x 2, body frame, measured and filtered) takes
+    the place of the first phase, and its tilting effect enters the torques
+    of the vertical set by Eq. 46-47. Returns (N, 3): the thrusts and the
+    minimum-norm vertical forces (App. C).
+    """
+    feet, wrench = check_inputs(feet, wrench, area=False)
+    thrust = np.asarray(thrust, float)
+    if thrust.shape != (len(feet), 2) or not np.all(np.isfinite(thrust)):
+        raise ValueError(f'thrust must be finite, one (F_x, F_y) per foot, got shape {thrust.shape}')
+    x, y, z = feet[:, 0].tolist(), feet[:, 1].tolist(), feet[:, 2].tolist()
+    sums = _sums(x, y)
+    _check_area(len(x), sums)
+    fx, fy = thrust[:, 0].tolist(), thrust[:, 1].tolist()
+    tx = float(wrench[3]) + sum(a * b for a, b in zip(z, fy))        # Eq. 46
+    ty = float(wrench[4]) - sum(a * b for a, b in zip(z, fx))        # Eq. 47
+    fz = _vertical(x, y, sums, float(wrench[2]), tx, ty)
+    return np.array([fx, fy, fz]).T
 
 
 # --- quadratic program ---------------------------------------------------------------

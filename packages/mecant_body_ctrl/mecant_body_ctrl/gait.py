@@ -87,11 +87,12 @@ class Swing:
     t0: float
     start: np.ndarray
     goal: np.ndarray
+    height: float | None = None     # clearance over the higher end; None: the gait's step_height
 
     def target(self, t: float, p: GaitParams) -> np.ndarray:
         """Lift - transfer - place (smooth in each part), then search downwards."""
         s = (t - self.t0) / p.swing_time
-        top = max(self.start[2], self.goal[2]) + p.step_height
+        top = max(self.start[2], self.goal[2]) + (p.step_height if self.height is None else self.height)
         out = self.start.copy()
         if s < LIFT:
             out[2] = self.start[2] + (top - self.start[2]) * _smooth(s / LIFT)
@@ -121,11 +122,13 @@ class Gait:
         self.p = params
         self.centres = np.asarray(centres, float).reshape(6, 3)
         self.swings: dict[int, Swing] = {}
+        self._landed: dict[int, float] = {}
         self._group = 0
         self.duty: dict[int, float] = {}
 
     def reset(self) -> None:
         self.swings.clear()
+        self._landed.clear()
         self._group = 0
 
     def goal(self, leg: int, velocity, yaw_rate: float, ground_z: float) -> np.ndarray:
@@ -150,11 +153,12 @@ class Gait:
         """
         self._land(t, contact)
         support = [i for i in feet if i not in self.swings and contact.get(i, False)]
+        settled = [i for i in support if t - self._landed.get(i, -math.inf) >= unload_time]   # loaded again
         ground = float(np.mean([feet[i][2] for i in support])) if support else -0.61
         self.duty = {i: duty_time(feet[i][:2], self.centres[i - 1][:2], foot_velocity(feet[i], velocity, yaw_rate),
                                   self.p.cwv_radius) for i in support}
-        if moving and support:
-            for legs in self._candidates(support):
+        if moving and settled:
+            for legs in self._candidates(settled):
                 if can_lift(list(legs)):
                     for i in legs:
                         self.swings[i] = Swing(t + unload_time, feet[i].copy(),
@@ -164,11 +168,21 @@ class Gait:
                     break
         return {i: s.target(t, self.p) for i, s in self.swings.items()}
 
+    def land_now(self, t: float, ground_z: float) -> None:
+        """The support cannot carry the body (4.3 "change the support set"): every foot in the
+        air goes straight down where it is and searches for the ground."""
+        for i, s in self.swings.items():
+            if t - s.t0 < TRANSFER * self.p.swing_time:       # not yet placing
+                here = s.target(t, self.p)
+                goal = np.array([here[0], here[1], min(ground_z, here[2])])
+                self.swings[i] = Swing(t - TRANSFER * self.p.swing_time, here, goal, height=0.0)
+
     def _land(self, t: float, contact: dict[int, bool]) -> None:
         """A swinging foot that touches after lifting off has landed."""
         for i, s in list(self.swings.items()):
             if contact.get(i, False) and (t - s.t0) >= LIFT * self.p.swing_time:
                 del self.swings[i]
+                self._landed[i] = t
 
     def _candidates(self, support: list[int]):
         """Step groups to try now, best first."""

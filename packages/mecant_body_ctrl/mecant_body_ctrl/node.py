@@ -103,7 +103,10 @@ class BodyControllerNode(Node):
         if not _finite(*foot, *joints) or np.abs(foot).max() > 5.0:
             return self._reject(f'leg_{topic_id}/state foot_position or joint_position not finite/plausible')
         stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-        self.legs[topic_id] = LegInput(foot, joints, stamp, bool(m.contact), int(m.fault))
+        force = np.array([m.foot_force.x, m.foot_force.y, m.foot_force.z])
+        if not _finite(*force):
+            return self._reject(f'leg_{topic_id}/state foot_force not finite')
+        self.legs[topic_id] = LegInput(foot, joints, stamp, bool(m.contact), int(m.fault), force)
 
     def _on_imu(self, m: Imu) -> None:
         q = m.orientation

@@ -40,7 +40,7 @@ class OfflineMachine:
         legs = {}
         for i, st in enumerate(self.legs.status, start=1):
             if st is not None and st.fault != 1:
-                legs[i] = LegInput(st.foot_position, st.joints, t, st.contact, st.fault)
+                legs[i] = LegInput(st.foot_position, st.joints, t, st.contact, st.fault, st.foot_force)
         imu = self._imu
         if imu is None or not legs:
             return

@@ -103,7 +103,8 @@
       ff_speed_threshold: 0.02     # [m/s] (rotary: rad/s) speeds below are "at rest" (static case)
       speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
-      position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops (swing, placement, decomposed support). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
+      position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
+      swing_gain: [40.0, 100.0, 80.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
       position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
     body_control:
       period: 0.033                # [s] body force loop (4.4)
@@ -148,6 +149,7 @@
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
                                   # horizontal position held where each foot landed (6.2); position: the baseline,
                                   # every actuator position-controlled (feet at the altitude reference)
+      thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
       velocity_gain: 3000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.
       stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
@@ -161,7 +163,8 @@
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
       search_speed: 0.15           # [m/s] a foot that has not found the ground keeps going down this fast
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
-      duty_horizon: 2.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps
+      duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
+                                   #     below the duty time a step leaves ((1 + placement) r / v = 3.4 s at 0.1 m/s)
       placement: 0.7               # [-] landing point ahead of the CWV centre, fraction of the radius
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp

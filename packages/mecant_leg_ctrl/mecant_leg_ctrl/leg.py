@@ -98,6 +98,7 @@ class LegController:
         self.contact_force = p['leg_control.contact_force']
         self.k_leg = np.asarray(p['hydraulics.leg_stiffness'], float)
         self.kx = np.asarray(p['leg_control.position_gain'], float)
+        self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
         self.controller = make_controller(p['leg_control.controller'], p)
@@ -155,13 +156,13 @@ class LegController:
             self.hold = joints.copy()
         return self.kx * (self.hold - joints)
 
-    def _position_loop(self, joints, goal) -> np.ndarray:
+    def _position_loop(self, joints, goal, gain) -> np.ndarray:
         """Rate-limited reference (bumpless from the current position) and a P loop."""
         if self.target is None:
             self.target = joints.copy()
         step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
         self.target = self.target + step
-        return self.kx * (self.target - joints)
+        return gain * (self.target - joints)
 
     def _enter(self, mode: int, joints):
         if mode == self.mode:
@@ -217,14 +218,14 @@ class LegController:
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
         if self.mode == MODE_POSITION:
-            return self._out(self._position_loop(joints, goal), status)
+            return self._out(self._position_loop(joints, goal, self.kx_swing), status)
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
             ref = self.feedforward.update(now, ref, reading.velocity)
         u = self.controller.update(ref, est, joints, self.nominal, self.dt)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
-            pos = self._position_loop(joints, goal)
+            pos = self._position_loop(joints, goal, self.kx)
             u = np.array([pos[0], u[1], pos[2]])
         return self._out(u, status)
 
