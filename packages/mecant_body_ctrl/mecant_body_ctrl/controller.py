@@ -272,8 +272,12 @@ class BodyController:
         return self._qp.solve(feet, wrench, jacobians=jac, actuator_limits=lim)
 
     def _check(self, feet, forces, joints, cg_xy):
+        """Feasibility (4.3). In decomposed mode (6.2) the horizontal forces are the measured
+        thrusts of the position loops, which no operator scaling changes: friction is reported
+        (``max_ratio``) but does not count against the distribution."""
         tau = np.array([K.actuator_forces(j, f, self.geo) for j, f in zip(joints, forces)])
-        return FZ.assess(feet, forces, mu=self.p['distribution.mu'],
+        mu = math.inf if self.leg_mode == 'decomposed' else self.p['distribution.mu']
+        return FZ.assess(feet, forces, mu=mu,
                          min_normal=self.p['distribution.min_normal_force'], cg_xy=cg_xy,
                          min_margin=self.p['distribution.stability_min_margin'],
                          actuator_forces=tau, actuator_limits=np.tile(self._checked_limits(), (len(feet), 1, 1)))

@@ -104,6 +104,7 @@
       speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
       position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
+      position_damping: [200.0, 0.0, 60.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.
       swing_gain: [40.0, 100.0, 80.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
       position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
     body_control:

@@ -99,6 +99,7 @@ class LegController:
         self.k_leg = np.asarray(p['hydraulics.leg_stiffness'], float)
         self.kx = np.asarray(p['leg_control.position_gain'], float)
         self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
+        self.kv = np.asarray(p['leg_control.position_damping'], float)
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
         self.controller = make_controller(p['leg_control.controller'], p)
@@ -156,13 +157,22 @@ class LegController:
             self.hold = joints.copy()
         return self.kx * (self.hold - joints)
 
-    def _position_loop(self, joints, goal, gain) -> np.ndarray:
-        """Rate-limited reference (bumpless from the current position) and a P loop."""
+    def _position_loop(self, joints, goal, gain, velocity=None) -> np.ndarray:
+        """Rate-limited reference (bumpless from the current position), a P loop and, with
+        ``velocity``, rate damping.
+
+        A valve-controlled actuator integrates its command, so P alone leaves
+        the body swinging on the oil of its decomposed legs (6.2); the damping
+        term on the measured piston speed (``position_damping``) takes that out.
+        """
         if self.target is None:
             self.target = joints.copy()
         step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
         self.target = self.target + step
-        return gain * (self.target - joints)
+        u = gain * (self.target - joints)
+        if velocity is not None:
+            u -= self.kv * (np.asarray(velocity, float) - step / self.dt)
+        return u
 
     def _enter(self, mode: int, joints):
         if mode == self.mode:
@@ -225,7 +235,7 @@ class LegController:
         u = self.controller.update(ref, est, joints, self.nominal, self.dt)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
-            pos = self._position_loop(joints, goal, self.kx)
+            pos = self._position_loop(joints, goal, self.kx, reading.velocity)
             u = np.array([pos[0], u[1], pos[2]])
         return self._out(u, status)
 

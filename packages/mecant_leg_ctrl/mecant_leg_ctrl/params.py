@@ -124,6 +124,8 @@ SCHEMA: dict[str, Spec] = {
     'leg_control.contact_force': _f('vertical actuator force meaning ground contact [N]', 0.0, 2e4),
     'leg_control.position_gain': _l('position loop gain, decomposed support and hold [V/m, V/m, V/rad]', 3, 0.0,
                                     1e4),
+    'leg_control.position_damping': _l('piston-speed damping of the decomposed position loops [V/(m/s), V/(m/s), V/(rad/s)]', 3,
+                                       0.0, 1e4),
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),
