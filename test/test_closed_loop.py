@@ -45,6 +45,9 @@ def test_support_release_foot_follows_the_ground_down_and_carries_again(tmp_path
     after = s.t > 3.0
     assert np.degrees(np.max(np.abs(s.roll[after]))) < 6.0
     assert np.degrees(np.max(np.abs(s.pitch[after]))) < 6.0
+    results = A.evaluate(s, run.metrics, run.settle)
+    for name in ('release_altitude', 'release_attitude'):   # <= 30 mm outside the two levels, <= 3 deg
+        assert results[name][2], results[name][3]
 
 
 def test_stand_up_from_the_belly_to_the_nominal_altitude_level(tmp_path):
@@ -53,3 +56,14 @@ def test_stand_up_from_the_belly_to_the_nominal_altitude_level(tmp_path):
     assert s.altitude[0] < 0.45                                          # started on the belly
     assert results['stand_altitude'][2], results['stand_altitude'][3]   # within 30 mm of 0.61 m
     assert results['stand_level'][2], results['stand_level'][3]
+
+
+def test_altitude_attitude_recovers_five_degrees_and_follows_the_altitude_steps(tmp_path):
+    run, s, log = run_and_record('altitude_attitude', tmp_path)
+    assert sum('push' in line and 'ok' in line for line in log) == 4, log      # two couples
+    results = A.evaluate(s, run.metrics, run.settle)
+    for name in ('roll_recovery', 'pitch_recovery'):       # back in the 0.5 deg dead zone within 1 s
+        assert results[name][2], results[name][3]
+        assert '1 disturbance' in results[name][3]         # the couple tilted the body beyond 2 deg
+    for name in ('altitude_step_time', 'altitude_overshoot', 'altitude_hold', 'force_sum'):
+        assert results[name][2], results[name][3]
