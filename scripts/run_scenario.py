@@ -54,11 +54,11 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     procs, _ = start_graph(run.scenario, args.duration + 0.5, seed=args.seed,
                            real_time_factor=1.0 if args.realtime else 0.0, gui=args.gui, overrides=args.set)
     rclpy.init()
-    from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
+    from mecant_leg_ctrl.node import make_executor
     node = Node('run_driver', parameter_overrides=[Parameter('use_sim_time', value=True)])
-    ex = EventsExecutor()
+    ex = make_executor(node)     # not the EventsExecutor: it busy-spins under sim time and starves the graph
     ex.add_node(node)
     driver = RunDriver(node, run)
     recorder = BagRecorder(node, bag)

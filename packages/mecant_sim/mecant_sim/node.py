@@ -79,6 +79,7 @@ class SimulatorNode(Node):
         self.ticks_per_sample = max(1, int(round(p['sim.sensor_period'] / p['sim.clock_period'])))
         self.tick_count = 0
         self.followers: dict[str, list] = {}   # lockstep: name -> [period, last stamp, heard]
+        self._reminded = -math.inf
         self._late_since: float | None = None
         self._stepper = None
         self.done = None
@@ -214,11 +215,24 @@ class SimulatorNode(Node):
                 if real_time_factor > 0 and (self.sim.t - start_sim) / real_time_factor > time.monotonic() - start_wall:
                     return
                 if self.lockstep and self.lagging():
+                    self._remind(wall_clock)
                     return
                 self.tick()
         period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
         self._stepper = self.create_timer(period, step, clock=wall_clock)
         return self.done
+
+    def _remind(self, wall_clock) -> None:
+        """While waiting for a lagging controller, repeat /clock and the sensors every 0.2 s of wall
+        time: a controller that joined after the last ones (slow discovery at start-up) has no
+        time and nothing to answer, and would otherwise be waited for in vain."""
+        now = wall_clock.now().nanoseconds * 1e-9
+        if now - self._reminded < 0.2:
+            return
+        self._reminded = now
+        stamp = _time_msg(self.sim.t)
+        self.clock_pub.publish(Clock(clock=stamp))
+        self.publish_sensors(stamp)
 
     def advance(self, seconds: float):
         """Lock-step: ``seconds`` of ticks without serving callbacks (tests spin in between)."""
