@@ -1,5 +1,6 @@
 """Walking closed loop (issue 7) on the offline machine: same modules as the graph, deterministic."""
 import numpy as np
+import pytest
 
 from mecant_body_ctrl.controller import Operator
 from mecant_bringup.offline import OfflineMachine
@@ -24,10 +25,10 @@ def walk(scheme: str, seconds: float, scenario='flat', speed=0.1):
     return np.array(rec), steps, m
 
 
-def test_full_force_control_walks_forward_without_touching_the_belly():
-    # The decomposed scheme still pitches away while walking (docs/WALKING.md): not tested yet.
-    r, steps, _ = walk('support', 15.0)
+@pytest.mark.parametrize('scheme', ['support', 'decomposed'])
+def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(scheme):
+    r, steps, _ = walk(scheme, 15.0)
     assert r[-1, 0] > 0.2                                   # moved forward
     assert steps == set(range(1, 7))                         # every leg stepped
     assert r[:, 1].min() > params.load()['machine.belly_altitude'] + 0.05
-    assert np.degrees(np.abs(r[:, 2:]).max()) < 10.0
+    assert np.degrees(np.abs(r[:, 2:]).max()) < 5.0

@@ -25,7 +25,8 @@ from .errors import InfeasibleDistribution
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
-SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
+SENSOR_FAULTS = (1, 3)
+REACH = 1.5          # a supporting foot may go this many CWV radii from its centre before the body waits   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
 
 
@@ -141,9 +142,11 @@ class BodyController:
         self._unloading: dict[int, float] = {}             # leg -> time its unloading ramp started (4.4)
         self._loading: dict[int, float] = {}               # leg -> time it landed: loading ramp (4.4)
         self._support_before: set[int] | None = None
+        self._supported_at: dict[int, float] = {}            # leg -> last time it was in the support
         self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']))
         self._gait_targets: dict[int, np.ndarray] = {}
         self._held = False
+        self._walk_scale = 1.0
         self._feet_before: dict[int, np.ndarray] = {}
         self.velocity_estimate = np.zeros(2)
 
@@ -222,9 +225,11 @@ class BodyController:
                     out.append(i)
             elif leg.contact or t - self._loading.get(i, -math.inf) < ramp - 1e-9:
                 out.append(i)
-        for i in out:
-            if self._support_before is not None and i not in self._support_before and i not in self.lifted:
+        for i in out:   # a leg back after more than a ramp time away has landed: load it (a flicker is not)
+            if (self._support_before is not None and i not in self._support_before and i not in self.lifted
+                    and t - self._supported_at.get(i, -math.inf) > ramp):
                 self._loading.setdefault(i, t)
+            self._supported_at[i] = t
         self._loading = {i: s for i, s in self._loading.items() if i in out and t - s < ramp - 1e-9}
         self._support_before = set(out)
         return sorted(out)
@@ -267,6 +272,9 @@ class BodyController:
             return D.pseudoinverse(feet, wrench)
         if self.method == 'two_phase':
             return D.two_phase(feet, wrench, plane=self.plane)
+        return self._qp_distribute(feet, wrench, joints)
+
+    def _qp_distribute(self, feet, wrench, joints):
         jac = np.array([K.jacobian(j, self.geo) for j in joints])
         lim = np.tile(self.actuator_limits, (len(feet), 1, 1))
         return self._qp.solve(feet, wrench, jacobians=jac, actuator_limits=lim)
@@ -295,7 +303,7 @@ class BodyController:
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
         if self.mode == 'walk':
-            self._walk(t, legs)
+            self._walk(t, legs, op)
         self._unloading = {i: s for i, s in self._unloading.items() if i in self.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
@@ -303,28 +311,44 @@ class BodyController:
         self._held = out.held
         return out
 
-    def _walk(self, t: float, legs: dict[int, LegInput]) -> None:
-        """Walk mode: the gait chooses the legs in the air (6.1) and their foot targets."""
+    def _walk(self, t: float, legs: dict[int, LegInput], op: Operator) -> None:
+        """Walk mode: the gait chooses the legs in the air (6.1) and their foot targets.
+
+        Steps are planned for the operator's velocity references (dead-man
+        held), not for the body's present speed, which waits for the legs.
+        """
         timeout = self.p['body_control.stale_leg_timeout']
         fresh = {i: leg for i, leg in legs.items() if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS}
-        moving = bool(np.linalg.norm(self._velocity[:2]) > 1e-3 or abs(self._rate[2]) > 1e-3)
+        velocity = np.asarray(op.velocity, float) if op.deadman else np.zeros(3)
+        yaw_rate = float(op.rate[2]) if op.deadman else 0.0
+        moving = bool(np.linalg.norm(velocity[:2]) > 1e-3 or abs(yaw_rate) > 1e-3)
         if self._held:            # the last cycle could not carry the body: feet down, no new step
             ground = [leg.foot[2] for i, leg in fresh.items() if i not in self.gait.swings and leg.contact]
             self.gait.land_now(t, float(np.mean(ground)) if ground else -self.altitude_ref)
             moving = False
         targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
-                                   {i: leg.contact for i, leg in fresh.items()}, self._velocity, self._rate[2],
+                                   {i: leg.contact for i, leg in fresh.items()}, velocity, yaw_rate,
                                    moving, lambda lift: self.can_lift(fresh, lift),
                                    self.p['body_control.support_ramp_time'])
         self.lifted = {i: None for i in targets}
         self._gait_targets = targets
+        # The body waits for its legs: the CWV is where the gait wants a foot, the reach (taken as
+        # REACH times the CWV radius) is where it must stop. With a supporting foot closer (in time)
+        # to that limit than half a step takes, the velocity references shrink with its duty time.
+        step = self.p['gait.swing_time'] + 2.0 * self.p['body_control.support_ramp_time']
+        limit = REACH * self.p['gait.cwv_radius']
+        duty = [G.duty_time(fresh[i].foot[:2], self.gait.centres[i - 1][:2],
+                            G.foot_velocity(fresh[i].foot, velocity, yaw_rate), limit)
+                for i in self.gait.duty if i not in targets]
+        self._walk_scale = float(np.clip(min(duty) / (0.5 * step), 0.0, 1.0)) if duty else 1.0
 
     def can_lift(self, legs: dict[int, LegInput], lift: list[int]) -> bool:
         """The free gait's test of a candidate support set (6.1): the legs that stay carry the weight.
 
         No ramp may be running, at least three legs stay, the centre of gravity
-        is ``stability_min_margin`` inside their polygon and their distribution
-        of the gravity wrench asks no leg to pull.
+        is ``stability_min_margin`` inside their polygon now and when the leg
+        will be back (the body moving at its velocity reference), and the QP
+        finds a distribution of the weight over them that asks no leg to pull.
         """
         if self.ramping():
             return False
@@ -333,14 +357,19 @@ class BodyController:
             return False
         feet = np.array([legs[i].foot for i in stay])
         joints = np.array([legs[i].joints for i in stay])
-        if FZ.stability_margin(feet, self.cg[:2]) < self.p['distribution.stability_min_margin']:
+        # The body keeps moving while the leg is away: the centre of gravity must stay inside
+        # the support polygon until the leg is back (swing and both ramps), not only now.
+        away = self.p['gait.swing_time'] + 2.0 * self.p['body_control.support_ramp_time']
+        later = feet[:, :2] - self._velocity[:2] * away
+        if min(FZ.stability_margin(feet, self.cg[:2]), FZ.stability_margin(later, self.cg[:2])) \
+                < self.p['distribution.stability_min_margin']:
             return False
         base = R.gravity_wrench(R.gravity_direction(0.0, 0.0), self.mass, self.g, self.cg)
-        try:
-            forces = self._distribute(feet, base, joints, self._thrusts(stay))
+        try:      # the QP: is there any way of carrying the weight on these feet without pulling (4.3.2)?
+            self._qp_distribute(feet, base, joints)
         except (InfeasibleDistribution, ValueError):
             return False
-        return not self._check(feet, forces, joints, self.cg[:2]).upward_force
+        return True
 
     def _swing_targets(self, legs: dict[int, LegInput], support: list[int]) -> dict[int, np.ndarray]:
         """Lifted legs off the support: on the gait's trajectory, else ``lift_height`` above where they left."""
@@ -392,8 +421,9 @@ class BodyController:
             self._next_rule = (t if self._next_rule is None else self._next_rule) + rp
         # Deadman: released -> velocity references ramp to zero within 0.5 s.
         ramp = dt / 0.5
-        want_v = op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
-        want_w = op.rate if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
+        go = self._walk_scale if self.mode == 'walk' else 1.0
+        want_v = go * op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
+        want_w = go * op.rate if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
         vmax, wmax = np.asarray(self.p['body_control.max_speed']), np.asarray(self.p['body_control.max_rate'])
         self._velocity += np.clip(want_v - self._velocity, -ramp * vmax, ramp * vmax)
         self._rate += np.clip(want_w - self._rate, -ramp * wmax, ramp * wmax)
@@ -443,10 +473,24 @@ class BodyController:
                 return out
             return self._check(f, forces, j, cg_xy)
 
-        forces, wrench, feas, scale, stab = FZ.feasible_distribution(
-            distribute, feet, base, oper, check, cg_xy=cg_xy,
-            stabilising_gain=self.p['body_control.stabilising_gain'],
-            stabilising_max=self.p['body_control.stabilising_max'])
+        def feasible(dist):
+            return FZ.feasible_distribution(dist, feet, base, oper, check, cg_xy=cg_xy,
+                                            stabilising_gain=self.p['body_control.stabilising_gain'],
+                                            stabilising_max=self.p['body_control.stabilising_max'])
+        forces, wrench, feas, scale, stab = feasible(distribute)
+        if (forces is None or feas.upward_force) and self.method != 'qp' and self.leg_mode != 'decomposed':
+            # The closed forms know no unilateral support: before holding, ask the QP, which
+            # finds a distribution without pulling legs whenever one exists (4.3.2).
+            def by_qp(f, w):
+                try:
+                    return self._qp_distribute(f, w, joints)
+                except (InfeasibleDistribution, ValueError) as exc:
+                    failed.append(str(exc))
+                    return None
+            qp_result = feasible(by_qp)
+            if qp_result[0] is not None and not qp_result[2].upward_force:
+                forces, wrench, feas, scale, stab = qp_result
+                msgs.append('closed-form distribution infeasible: QP used')
         if scale < 1.0:
             msgs.append(f'operator share scaled to {scale:.2f}: ' + '; '.join(feas.messages))
         # A leg cannot grip the ground: such a solution is never commanded (4.3). An actuator

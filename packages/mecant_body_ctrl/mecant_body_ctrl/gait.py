@@ -60,19 +60,21 @@ def duty_time(foot_xy, centre_xy, velocity_xy, radius: float) -> float:
     """Time [s] until a supporting foot moving at ``velocity_xy`` (body frame) leaves its CWV.
 
     The CWV is a vertical cylinder of ``radius`` about ``centre_xy``; the
-    foot is at ``foot_xy``. Solves |p + v t - c| = r for the positive root;
-    infinite for a foot at rest, zero for a foot already outside.
+    foot is at ``foot_xy``. The later root of |p + v t - c| = r: infinite for
+    a foot at rest, zero for a foot outside that is not crossing the CWV
+    (a foot outside but moving through it has until it leaves on the far side).
     """
     d = np.asarray(foot_xy, float) - np.asarray(centre_xy, float)
     v = np.asarray(velocity_xy, float)
     c = float(d @ d) - radius * radius
-    if c >= 0.0:
-        return 0.0
     a = float(v @ v)
     if a < 1e-12:
-        return math.inf
+        return math.inf if c < 0.0 else 0.0
     b = float(d @ v)
-    return (-b + math.sqrt(b * b - a * c)) / a
+    disc = b * b - a * c
+    if disc <= 0.0:
+        return 0.0
+    return max(0.0, (-b + math.sqrt(disc)) / a)
 
 
 def foot_velocity(foot, velocity, yaw_rate: float) -> np.ndarray:
@@ -158,14 +160,11 @@ class Gait:
         self.duty = {i: duty_time(feet[i][:2], self.centres[i - 1][:2], foot_velocity(feet[i], velocity, yaw_rate),
                                   self.p.cwv_radius) for i in support}
         if moving and settled:
-            for legs in self._candidates(settled):
-                if can_lift(list(legs)):
-                    for i in legs:
-                        self.swings[i] = Swing(t + unload_time, feet[i].copy(),
-                                               self.goal(i, velocity, yaw_rate, ground))
-                    if self.p.kind != 'free':
-                        self._group = (self._group + 1) % len(GROUPS[self.p.kind])
-                    break
+            for legs in self._candidates(settled, can_lift):
+                for i in legs:
+                    self.swings[i] = Swing(t + unload_time, feet[i].copy(), self.goal(i, velocity, yaw_rate, ground))
+                if self.p.kind != 'free':
+                    self._group = (self._group + 1) % len(GROUPS[self.p.kind])
         return {i: s.target(t, self.p) for i, s in self.swings.items()}
 
     def land_now(self, t: float, ground_z: float) -> None:
@@ -184,14 +183,27 @@ class Gait:
                 del self.swings[i]
                 self._landed[i] = t
 
-    def _candidates(self, support: list[int]):
-        """Step groups to try now, best first."""
+    def _candidates(self, support: list[int], can_lift: Callable[[list[int]], bool]) -> list[tuple[int, ...]]:
+        """The step group to start now (at most one), or none.
+
+        Periodic gaits: the next group of their order, when all its legs
+        support and the others can carry the body. Free gait: legs with less
+        duty time than ``duty_horizon``, least first, each joining the group
+        when no neighbour is in the air or in the group and the legs that stay
+        can still carry the body - so several legs lift together whenever the
+        support allows it (a tripod at speed, one leg at a time when slow).
+        """
         if self.p.kind != 'free':
             if self.swings:
                 return []                                   # periodic: one group at a time
             group = GROUPS[self.p.kind][self._group]
-            return [group] if all(i in support for i in group) else []
+            return [group] if all(i in support for i in group) and can_lift(list(group)) else []
         busy = set(self.swings)
-        order = sorted(support, key=lambda i: self.duty[i])
-        return [(i,) for i in order if self.duty[i] < self.p.duty_horizon
-                and not busy.intersection(NEIGHBOURS[i])]
+        group: list[int] = []
+        for i in sorted(support, key=lambda i: self.duty[i]):
+            if self.duty[i] >= self.p.duty_horizon or busy.intersection(NEIGHBOURS[i]):
+                continue
+            if can_lift(group + [i]):
+                group.append(i)
+                busy.add(i)
+        return [tuple(group)] if group else []

@@ -23,7 +23,8 @@ def gait(kind='free', **kw):
 def test_duty_time_is_the_time_to_the_cwv_boundary():
     assert G.duty_time([0.1, 0.0], [0.0, 0.0], [-0.1, 0.0], 0.2) == pytest.approx(3.0)   # 0.3 m at 0.1 m/s
     assert G.duty_time([0.0, 0.0], [0.0, 0.0], [0.0, 0.0], 0.2) == math.inf
-    assert G.duty_time([0.3, 0.0], [0.0, 0.0], [-0.1, 0.0], 0.2) == 0.0                 # already outside
+    assert G.duty_time([-0.3, 0.0], [0.0, 0.0], [-0.1, 0.0], 0.2) == 0.0               # outside, leaving
+    assert G.duty_time([0.3, 0.0], [0.0, 0.0], [-0.1, 0.0], 0.2) == pytest.approx(5.0)  # ahead: crosses it
 
 
 def test_free_gait_lifts_the_leg_closest_to_its_boundary_first():

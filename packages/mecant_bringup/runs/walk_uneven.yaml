@@ -9,6 +9,6 @@ duration: 60.0
 settle: 2.0
 mode: walk
 joy:
-  - {t: 2.0, axes: [0.0, 0.4, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
+  - {t: 2.0, axes: [0.0, 0.333, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
   - {t: 58.0, axes: [0.0, 0.0, 0.0, 0.0], buttons: [0, 0, 0, 0, 0]}
 metrics: [walking, walk_speed]

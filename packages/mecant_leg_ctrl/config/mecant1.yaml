@@ -105,7 +105,8 @@
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
       position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
       position_damping: [200.0, 0.0, 60.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.
-      swing_gain: [40.0, 100.0, 80.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
+      swing_damping: [0.0, 0.0, 30.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: the rotary axis swings the leg's inertia. est.
+      swing_gain: [40.0, 100.0, 40.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
       position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
     body_control:
       period: 0.033                # [s] body force loop (4.4)
@@ -158,14 +159,14 @@
     gait:
       # Walking (6.1, 1.1.4; Halme et al. 1993). est. unless noted.
       kind: "free"                 # free | tripod | wave
-      cwv_radius: 0.20             # [m] constrained working volume of each foot: a cylinder about machine.nominal_feet
+      cwv_radius: 0.25             # [m] constrained working volume of each foot: a cylinder about machine.nominal_feet
                                    #     (feet 0.715 m apart along a side: two radii must fit between them)
       swing_time: 1.0              # [s] lift + transfer + place
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
       search_speed: 0.15           # [m/s] a foot that has not found the ground keeps going down this fast
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
       duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
-                                   #     below the duty time a step leaves ((1 + placement) r / v = 3.4 s at 0.1 m/s)
+                                   #     below the duty time a step leaves ((1 + placement) r / v = 4.25 s at 0.1 m/s)
       placement: 0.7               # [-] landing point ahead of the CWV centre, fraction of the radius
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp

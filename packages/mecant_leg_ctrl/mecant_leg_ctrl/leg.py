@@ -100,6 +100,7 @@ class LegController:
         self.kx = np.asarray(p['leg_control.position_gain'], float)
         self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
         self.kv = np.asarray(p['leg_control.position_damping'], float)
+        self.kv_swing = np.asarray(p['leg_control.swing_damping'], float)
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
         self.controller = make_controller(p['leg_control.controller'], p)
@@ -157,22 +158,19 @@ class LegController:
             self.hold = joints.copy()
         return self.kx * (self.hold - joints)
 
-    def _position_loop(self, joints, goal, gain, velocity=None) -> np.ndarray:
-        """Rate-limited reference (bumpless from the current position), a P loop and, with
-        ``velocity``, rate damping.
+    def _position_loop(self, joints, goal, gain, damping, velocity) -> np.ndarray:
+        """Rate-limited reference (bumpless from the current position), a P loop and rate damping.
 
         A valve-controlled actuator integrates its command, so P alone leaves
-        the body swinging on the oil of its decomposed legs (6.2); the damping
-        term on the measured piston speed (``position_damping``) takes that out.
+        the body swinging on the oil of its decomposed legs (6.2) and a swinging
+        leg overshooting on the rotary axis; the damping on the measured piston
+        speed takes that out.
         """
         if self.target is None:
             self.target = joints.copy()
         step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
         self.target = self.target + step
-        u = gain * (self.target - joints)
-        if velocity is not None:
-            u -= self.kv * (np.asarray(velocity, float) - step / self.dt)
-        return u
+        return gain * (self.target - joints) - damping * (np.asarray(velocity, float) - step / self.dt)
 
     def _enter(self, mode: int, joints):
         if mode == self.mode:
@@ -228,14 +226,15 @@ class LegController:
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
         if self.mode == MODE_POSITION:
-            return self._out(self._position_loop(joints, goal, self.kx_swing), status)
+            return self._out(self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity),
+                             status)
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
             ref = self.feedforward.update(now, ref, reading.velocity)
         u = self.controller.update(ref, est, joints, self.nominal, self.dt)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
-            pos = self._position_loop(joints, goal, self.kx, reading.velocity)
+            pos = self._position_loop(joints, goal, self.kx, self.kv, reading.velocity)
             u = np.array([pos[0], u[1], pos[2]])
         return self._out(u, status)
 

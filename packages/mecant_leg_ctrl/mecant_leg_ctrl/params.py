@@ -126,6 +126,8 @@ SCHEMA: dict[str, Spec] = {
                                     1e4),
     'leg_control.position_damping': _l('piston-speed damping of the decomposed position loops [V/(m/s), V/(m/s), V/(rad/s)]', 3,
                                        0.0, 1e4),
+    'leg_control.swing_damping': _l('piston-speed damping in position mode [V/(m/s), V/(m/s), V/(rad/s)]', 3,
+                                    0.0, 1e4),
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),
