@@ -3,7 +3,10 @@ import numpy as np
 import pytest
 
 from mecant_body_ctrl.controller import Operator
+from mecant_bringup import analysis as A
+from mecant_bringup.graph import record_run
 from mecant_bringup.offline import OfflineMachine
+from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
 
@@ -32,3 +35,17 @@ def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(
     assert steps == set(range(1, 7))                         # every leg stepped
     assert r[:, 1].min() > params.load()['machine.belly_altitude'] + 0.05
     assert np.degrees(np.abs(r[:, 2:]).max()) < 5.0
+
+
+def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):
+    """The thesis's claim (issue 7), on the ROS graph and from the bags: walk_soft, same seeded run."""
+    run = load_run('walk_soft')
+    f = {}
+    for scheme in ('support', 'position'):
+        bag = tmp_path / scheme
+        record_run(run, bag, 20.0, overrides={'body_control.leg_mode': scheme})
+        f[scheme] = A.walk_figures(A.read_bag(bag), run.settle)
+    s, p = f['support'], f['position']
+    assert s['belly_contacts'] == 0
+    assert s['rms_roll'] <= 0.5 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], f
+    assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], f
