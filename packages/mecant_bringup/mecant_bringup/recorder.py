@@ -132,6 +132,8 @@ class BagRecorder:
                                             throttle_duration_sec=10.0)
                 continue
             pubs = self.node.get_publishers_info_by_topic(topic)
+            if not pubs:          # only subscribers so far: wait for a publisher, whose QoS decides
+                continue
             best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for p in pubs)
             latched = pubs and all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
             qos = QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
