@@ -25,7 +25,7 @@ Pure numpy; time is passed in.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -90,6 +90,7 @@ class Swing:
     start: np.ndarray
     goal: np.ndarray
     height: float | None = None     # clearance over the higher end; None: the gait's step_height
+    ground_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))   # of the ground, body frame
 
     def target(self, t: float, p: GaitParams) -> np.ndarray:
         """Lift - transfer - place (smooth in each part), then search downwards."""
@@ -101,6 +102,8 @@ class Swing:
             return out
         k = _smooth(min(1.0, (s - LIFT) / (TRANSFER - LIFT)))
         out[:2] = self.start[:2] + k * (self.goal[:2] - self.start[:2])
+        if s > TRANSFER:      # placing: the foot moves with the ground under it, so it lands without dragging
+            out[:2] += self.ground_velocity * (t - self.t0 - TRANSFER * p.swing_time)
         if s < TRANSFER:
             out[2] = top
         elif s < 1.0:
@@ -162,7 +165,9 @@ class Gait:
         if moving and settled:
             for legs in self._candidates(settled, can_lift):
                 for i in legs:
-                    self.swings[i] = Swing(t + unload_time, feet[i].copy(), self.goal(i, velocity, yaw_rate, ground))
+                    goal = self.goal(i, velocity, yaw_rate, ground)
+                    self.swings[i] = Swing(t + unload_time, feet[i].copy(), goal,
+                                           ground_velocity=foot_velocity(goal, velocity, yaw_rate))
                 if self.p.kind != 'free':
                     self._group = (self._group + 1) % len(GROUPS[self.p.kind])
         return {i: s.target(t, self.p) for i, s in self.swings.items()}
@@ -174,7 +179,8 @@ class Gait:
             if t - s.t0 < TRANSFER * self.p.swing_time:       # not yet placing
                 here = s.target(t, self.p)
                 goal = np.array([here[0], here[1], min(ground_z, here[2])])
-                self.swings[i] = Swing(t - TRANSFER * self.p.swing_time, here, goal, height=0.0)
+                self.swings[i] = Swing(t - TRANSFER * self.p.swing_time, here, goal, height=0.0,
+                                       ground_velocity=s.ground_velocity)
 
     def _land(self, t: float, contact: dict[int, bool]) -> None:
         """A swinging foot that touches after lifting off has landed."""
