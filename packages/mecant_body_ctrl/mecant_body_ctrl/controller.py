@@ -329,7 +329,8 @@ class BodyController:
         targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
                                    {i: leg.contact for i, leg in fresh.items()}, velocity, yaw_rate,
                                    moving, lambda lift: self.can_lift(fresh, lift),
-                                   self.p['body_control.support_ramp_time'])
+                                   self.p['body_control.support_ramp_time'], carrying=self._support_before,
+                                   body_motion=(self._velocity, float(self._rate[2])))
         self.lifted = {i: None for i in targets}
         self._gait_targets = targets
         # The body waits for its legs: the CWV is where the gait wants a foot, the reach (taken as
@@ -500,7 +501,15 @@ class BodyController:
             feas.change_support_set = True
             out.feasibility = feas
             return out
-        forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, distribute, check)
+        def carried(f, w, j, h):   # a ramp's distributions: the closed form, else the QP (as above)
+            out = distribute(f, w, j, h)
+            if (out is None or check(f, out, j).upward_force) and self.leg_mode != 'decomposed':
+                try:
+                    out = self._qp_distribute(f, w, j)
+                except (InfeasibleDistribution, ValueError) as exc:
+                    failed.append(str(exc))
+            return out
+        forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, carried, check)
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
@@ -512,7 +521,7 @@ class BodyController:
 
         ``F_rest`` is the distribution without the ramping legs; both give
         the same wrench, so their blend does too. When the legs that stay
-        cannot carry the wrench alone, an unloading ramp starts over.
+        cannot carry the wrench alone, the leg stays (:meth:`_stay`).
         """
         moving = [k for k, i in enumerate(support) if i in self.lifted or i in self._loading]
         if not moving:
@@ -522,12 +531,25 @@ class BodyController:
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
             for k in moving:
                 if support[k] in self.lifted:
-                    self._unloading[support[k]] = t
+                    self._stay(t, support[k])
             return forces
         w = float(np.mean([self._ramp_weight(t, support[k]) for k in moving]))
         blended = w * forces
         blended[stay] += (1.0 - w) * rest
         return blended
+
+    def _stay(self, t: float, leg: int) -> None:
+        """The others cannot carry the wrench without ``leg`` (4.3): a step of the gait is called
+        off and the leg loaded back from its present share; a lift asked for by the service
+        starts its unloading over."""
+        if self.mode == 'walk' and leg in self.gait.swings:
+            weight = self._ramp_weight(t, leg)
+            self.gait.cancel(t, leg)
+            del self.lifted[leg]
+            self._unloading.pop(leg, None)
+            self._loading[leg] = t - weight * self.p['body_control.support_ramp_time']
+        else:
+            self._unloading[leg] = t
 
     def _fuse(self, roll: float, pitch: float, gyro: np.ndarray, dt: float) -> tuple[float, float]:
         """Attitude from the (median-filtered) inclinometer and the rate gyro.

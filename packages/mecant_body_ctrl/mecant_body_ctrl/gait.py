@@ -32,12 +32,15 @@ import numpy as np
 
 __all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'KINDS', 'NEIGHBOURS', 'GROUPS']
 
-KINDS = ('free', 'tripod', 'wave')
+KINDS = ('free', 'tripod', 'tetrapod', 'wave')
 #: Step groups of the periodic gaits, in order.
-GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
+GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'tetrapod': [(3, 6), (1, 4), (2, 5)], 'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
 #: Legs whose feet are next to each other (front-back along a side, left-right across).
 NEIGHBOURS = {1: (2, 3), 2: (1, 4), 3: (1, 4, 5), 4: (2, 3, 6), 5: (3, 6), 6: (4, 5)}
 LIFT, TRANSFER = 0.25, 0.75     # phase fractions where lifting ends and placing starts
+SHIFT = (0.15, 0.8)             # phase fractions of the horizontal transfer
+HOVER = 0.04                    # [m] placing ends this far above the expected ground; the search
+                                # (at search_speed) makes the touch-down
 
 
 @dataclass
@@ -93,23 +96,30 @@ class Swing:
     ground_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))   # of the ground, body frame
 
     def target(self, t: float, p: GaitParams) -> np.ndarray:
-        """Lift - transfer - place (smooth in each part), then search downwards."""
-        s = (t - self.t0) / p.swing_time
+        """Lift - transfer - place (each part smooth), then search downwards.
+
+        Vertically the foot rises to the step height over ``LIFT`` of the
+        swing and comes down from ``TRANSFER``. Horizontally it moves with the
+        ground under it while near the ground (no drag as it unloads or
+        lands) and from start to goal over ``SHIFT``, which overlaps lifting
+        and placing so that the transfer stays within the leg's speed.
+        """
+        elapsed = t - self.t0
+        s = elapsed / p.swing_time
         top = max(self.start[2], self.goal[2]) + (p.step_height if self.height is None else self.height)
         out = self.start.copy()
+        lifted = self.start[:2] + self.ground_velocity * min(max(elapsed, 0.0), SHIFT[0] * p.swing_time)
+        out[:2] = lifted + _smooth((s - SHIFT[0]) / (SHIFT[1] - SHIFT[0])) * (self.goal[:2] - lifted)
+        if s > SHIFT[1]:
+            out[:2] += self.ground_velocity * (elapsed - SHIFT[1] * p.swing_time)
         if s < LIFT:
             out[2] = self.start[2] + (top - self.start[2]) * _smooth(s / LIFT)
-            return out
-        k = _smooth(min(1.0, (s - LIFT) / (TRANSFER - LIFT)))
-        out[:2] = self.start[:2] + k * (self.goal[:2] - self.start[:2])
-        if s > TRANSFER:      # placing: the foot moves with the ground under it, so it lands without dragging
-            out[:2] += self.ground_velocity * (t - self.t0 - TRANSFER * p.swing_time)
-        if s < TRANSFER:
+        elif s < TRANSFER:
             out[2] = top
         elif s < 1.0:
             out[2] = top + (self.goal[2] - top) * _smooth((s - TRANSFER) / (1.0 - TRANSFER))
         else:                                   # not on the ground yet: keep going down
-            out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (t - self.t0 - p.swing_time))
+            out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (elapsed - p.swing_time))
         return out
 
 
@@ -143,19 +153,32 @@ class Gait:
         n = float(np.linalg.norm(v))
         if n > 1e-6:
             c[:2] += self.p.placement * self.p.cwv_radius * v / n
-        c[2] = ground_z
+        c[2] = ground_z + HOVER
         return c
 
     def update(self, t: float, feet: dict[int, np.ndarray], contact: dict[int, bool], velocity, yaw_rate: float,
-               moving: bool, can_lift: Callable[[list[int]], bool], unload_time: float = 0.0) -> dict[int, np.ndarray]:
+               moving: bool, can_lift: Callable[[list[int]], bool], unload_time: float = 0.0,
+               carrying=None, body_motion=None) -> dict[int, np.ndarray]:
         """Legs in the air now and their foot targets (body frame).
 
         ``feet``: every leg's foot position; ``contact``: its ground contact;
         ``moving``: the operator wants motion (otherwise no new step starts);
         ``can_lift(legs)``: True when the other legs can carry the body
         without these (the body controller's distribution check);
-        ``unload_time``: a new swing leaves the ground this much later (4.4 ramp).
+        ``unload_time``: a new swing leaves the ground this much later (4.4 ramp);
+        ``carrying``: legs the body controller still loads. A swing starts
+        when its leg has been unloaded (a ramp that starts over delays it),
+        from where the foot is then. ``body_motion``: the body's velocity and
+        yaw rate now (the references planned for, when not given); a foot
+        near the ground moves with the ground at that speed.
         """
+        now_v, now_w = (velocity, yaw_rate) if body_motion is None else body_motion
+        for i, s in self.swings.items():
+            s.ground_velocity = foot_velocity(s.goal, now_v, now_w)
+            if carrying is not None and i in carrying:
+                s.t0 = max(s.t0, t)
+            if t <= s.t0 and i in feet:
+                s.start = feet[i].copy()
         self._land(t, contact)
         support = [i for i in feet if i not in self.swings and contact.get(i, False)]
         settled = [i for i in support if t - self._landed.get(i, -math.inf) >= unload_time]   # loaded again
@@ -167,7 +190,7 @@ class Gait:
                 for i in legs:
                     goal = self.goal(i, velocity, yaw_rate, ground)
                     self.swings[i] = Swing(t + unload_time, feet[i].copy(), goal,
-                                           ground_velocity=foot_velocity(goal, velocity, yaw_rate))
+                                           ground_velocity=foot_velocity(goal, now_v, now_w))
                 if self.p.kind != 'free':
                     self._group = (self._group + 1) % len(GROUPS[self.p.kind])
         return {i: s.target(t, self.p) for i, s in self.swings.items()}
@@ -181,6 +204,12 @@ class Gait:
                 goal = np.array([here[0], here[1], min(ground_z, here[2])])
                 self.swings[i] = Swing(t - TRANSFER * self.p.swing_time, here, goal, height=0.0,
                                        ground_velocity=s.ground_velocity)
+
+    def cancel(self, t: float, leg: int) -> None:
+        """A step that could not start (its leg could not be unloaded): the leg supports again
+        and, like a leg that has just landed, is loaded before it may be chosen again."""
+        if self.swings.pop(leg, None) is not None:
+            self._landed[leg] = t
 
     def _land(self, t: float, contact: dict[int, bool]) -> None:
         """A swinging foot that touches after lifting off has landed."""

@@ -99,3 +99,59 @@ def test_a_lifted_leg_is_unloaded_over_the_ramp_and_the_forces_keep_the_weight()
     assert fz[0] > 1000.0 and fz[-1] == 0.0                        # 3 leaves the support after the ramp
     assert all(b <= a + 1e-6 for a, b in zip(fz, fz[1:]))           # ... decreasing on the way
     assert set(out.swing) == {3, 6}
+
+
+def test_tetrapod_steps_in_its_three_pairs():
+    g = gait('tetrapod')
+    feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
+    contact = {i: True for i in feet}
+    order = []
+    for k in range(3):
+        order.append(sorted(g.update(float(k), feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)))
+        g.update(k + 0.5, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: False)   # the pair lands
+    assert order == [[3, 6], [1, 4], [2, 5]]
+
+
+def test_a_swing_starts_when_its_leg_no_longer_carries_from_where_the_foot_is():
+    g = gait(duty_horizon=5.0)
+    feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
+    feet[4][0] -= 0.15
+    contact = {i: True for i in feet}
+    v = np.array([0.1, 0, 0])
+    g.update(0.0, feet, contact, v, 0.0, True, lambda legs: legs == [4], unload_time=0.3)
+    assert g.swings[4].t0 == pytest.approx(0.3)
+    feet[4] = feet[4] - [0.05, 0, 0]            # the body walked on while leg 4 was still carrying
+    g.update(0.5, feet, contact, v, 0.0, True, lambda legs: False, unload_time=0.3, carrying={1, 2, 3, 4, 5, 6})
+    assert g.swings[4].t0 == pytest.approx(0.5)                 # its unloading started over: later lift-off
+    assert g.swings[4].start == pytest.approx(feet[4])          # ... from where the foot is now
+    g.cancel(0.6, 4)                                            # called off: supports again, loads first
+    assert 4 not in g.swings
+    assert g.update(0.7, feet, contact, v, 0.0, True, lambda legs: True, unload_time=0.3).keys().isdisjoint({4})
+
+
+def test_a_foot_near_the_ground_moves_with_it():
+    p = G.GaitParams.from_params(P)
+    ground = np.array([-0.1, 0.0])
+    s = G.Swing(0.0, np.array([0.0, 1.2, -0.61]), np.array([0.14, 1.2, -0.61]), ground_velocity=ground)
+    early = s.target(0.1 * p.swing_time, p)                 # unloading and lifting off: no drag
+    assert early[:2] == pytest.approx([-0.1 * 0.1 * p.swing_time, 1.2])
+    assert early[2] > -0.61
+    late = s.target(p.swing_time, p)                        # set down moving with the ground
+    assert late[0] == pytest.approx(0.14 - 0.1 * (1.0 - G.SHIFT[1]) * p.swing_time)
+
+
+def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
+    c = BodyController(P)
+    c.set_mode('walk')
+    t = 0.0
+    legs = legs_at(CENTRES, t)
+    for i in (3, 4):                       # in the air: legs 1, 2, 5, 6 support
+        legs[i] = LegInput(CENTRES[i - 1] + [0, 0, 0.1], np.array([0.3, 0.3, 0.0]), t, contact=False)
+    c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    # Lifting leg 1 would leave 2, 5, 6, with the centre of gravity on the edge of their triangle.
+    c.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
+    out = c.step(t + 0.033, {i: LegInput(l.foot, l.joints, t + 0.033, l.contact) for i, l in legs.items()},
+                 0.0, 0.0, np.zeros(3), Operator())
+    assert 1 not in c.gait.swings and 1 not in c.lifted
+    assert out.forces[1][2] > 1000.0
+    assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)

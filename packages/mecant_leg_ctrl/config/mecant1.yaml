@@ -142,9 +142,11 @@
       rules_attitude_4: [0.0087, 1680.0, 1680.0, 0.0, 0.75, 0.015, 0.02, 560.0, 3.0, 2.0, 0.15, 2.0, 56000.0, 3.0]
       ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
       altitude_damping: 15000.0   # [N/(m/s)] rate damping of the altitude, every body cycle, added to the rules. est.
-      attitude_damping: [6000.0, 6000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.
+      attitude_damping: [6000.0, 8000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.
       altitude_stiffness: 60000.0 # [N/m] altitude error stiffness every body cycle, added to the rules. est.
-      attitude_stiffness: [150000.0, 150000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
+      attitude_stiffness: [150000.0, 80000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
+                                  # pitch softer: 150 000 on I_yy = 824 kg m^2 is a 2.1 Hz mode the force loops' lag
+                                  # turned into a +-2 deg limit cycle while walking (rear feet lost contact)
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
@@ -152,7 +154,7 @@
                                   # horizontal position held where each foot landed (6.2); position: the baseline,
                                   # every actuator position-controlled (feet at the altitude reference)
       thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
-      velocity_gain: 3000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
+      velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.
       stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
       stabilising_max: 1500.0      # [N] its cap

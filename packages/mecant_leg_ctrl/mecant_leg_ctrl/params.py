@@ -168,7 +168,7 @@ SCHEMA: dict[str, Spec] = {
     'body_control.thrust_filter': _f('weight of a new sample in the thrust filter (6.2) [-]', 0.0, 1.0),
     'body_control.velocity_gain': _f('body velocity feedback in motion/walk modes [N/(m/s)]', 0.0, 1e6),
     'body_control.yaw_rate_gain': _f('yaw rate feedback in motion/walk modes [N m/(rad/s)]', 0.0, 1e6),
-    'gait.kind': Spec(str, 'gait: free (Halme et al. 1993, 6.1), tripod or wave', choices=('free', 'tripod', 'wave'),
+    'gait.kind': Spec(str, 'gait: free (Halme et al. 1993, 6.1), tripod, tetrapod or wave', choices=('free', 'tripod', 'tetrapod', 'wave'),
                       read_only=False),
     'gait.cwv_radius': _f('horizontal radius of each foot\'s constrained working volume [m]', 0.02, 0.35),
     'gait.swing_time': _f('lift + transfer + place time of a step [s]', 0.2, 5.0),
