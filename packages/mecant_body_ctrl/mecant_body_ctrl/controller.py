@@ -598,6 +598,15 @@ class BodyController:
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
             for a in self._anchors.values():
                 a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
+        gain = self.p['body_control.decomposed_admittance']
+        if self.leg_mode == 'decomposed' and gain > 0.0 and len(support) >= 2:
+            # Feet on the ground cannot follow position targets that disagree: the loops then
+            # push against each other. Each place yields to its leg's share of that internal
+            # force (its thrust less the mean), so the legs push the body, not one another.
+            thrust = {i: (self._to_body.T @ np.r_[self._thrust[i], 0.0])[:2] for i in support}
+            mean = np.mean(list(thrust.values()), axis=0)
+            for i in support:
+                self._anchors[i][:2] += gain * (thrust[i] - mean) * dt
 
     def _thrusts(self, legs: list[int]) -> np.ndarray:
         """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""

@@ -155,3 +155,21 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
     assert 1 not in c.gait.swings and 1 not in c.lifted
     assert out.forces[1][2] > 1000.0
     assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
+
+
+def test_decomposed_places_yield_to_the_force_the_legs_spend_against_each_other():
+    c = BodyController({**P, 'body_control.leg_mode': 'decomposed'})
+    push = np.array([300.0, 0.0, 2000.0])        # leg 1 pushes forward, the others hold it back
+    back = np.array([-60.0, 0.0, 2000.0])
+    t, before = 0.0, None
+    for k in range(30):
+        t = 0.033 * k
+        legs = {i: LegInput(CENTRES[i - 1].copy(), np.array([0.3, 0.3, 0.0]), t,
+                            force=push if i == 1 else back) for i in range(1, 7)}
+        out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+        before = out.positions[1].copy() if before is None else before
+    moved = out.positions[1] - before
+    # The ground pushes leg 1's foot forward harder than the mean: its place moves forward, so its
+    # loop pushes the ground backward less; standing still, the others' places move back.
+    assert moved[0] > 0.005 and abs(moved[1]) < 1e-6
+    assert out.positions[2][0] < CENTRES[1][0]

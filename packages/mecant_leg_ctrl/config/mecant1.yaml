@@ -105,9 +105,10 @@
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
       position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
       position_damping: [200.0, 0.0, 60.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.
-      swing_damping: [0.0, 0.0, 30.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: the rotary axis swings the leg's inertia. est.
+      swing_damping: [0.0, 0.0, 60.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: the rotary axis swings the leg's inertia. est.
       swing_gain: [40.0, 100.0, 40.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
-      position_speed: [0.2, 0.2, 0.6]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.
+      position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
+                                           # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
@@ -153,6 +154,8 @@
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
                                   # horizontal position held where each foot landed (6.2); position: the baseline,
                                   # every actuator position-controlled (feet at the altitude reference)
+      decomposed_admittance: 1.0e-3  # [m/(N s)] decomposed (6.2): a horizontal place moves this fast per newton of its
+                                  # leg's thrust beyond the mean (the legs' internal force). est.
       thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
       velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.

@@ -166,6 +166,8 @@ SCHEMA: dict[str, Spec] = {
                                   'or position (every actuator position-controlled: the baseline)',
                                   choices=('support', 'decomposed', 'position'), read_only=False),
     'body_control.thrust_filter': _f('weight of a new sample in the thrust filter (6.2) [-]', 0.0, 1.0),
+    'body_control.decomposed_admittance': _f('decomposed (6.2): horizontal places yield to the internal thrusts [m/(N s)]',
+                                             0.0, 1e-2),
     'body_control.velocity_gain': _f('body velocity feedback in motion/walk modes [N/(m/s)]', 0.0, 1e6),
     'body_control.yaw_rate_gain': _f('yaw rate feedback in motion/walk modes [N m/(rad/s)]', 0.0, 1e6),
     'gait.kind': Spec(str, 'gait: free (Halme et al. 1993, 6.1), tripod, tetrapod or wave', choices=('free', 'tripod', 'tetrapod', 'wave'),
