@@ -30,7 +30,8 @@ RUNS = ('walk_flat', 'walk_uneven', 'walk_soft', 'walk_hole', 'walk_turn')
 COLUMNS = [('rms_roll', 'RMS roll [deg]', '{:.2f}'), ('rms_pitch', 'RMS pitch [deg]', '{:.2f}'),
            ('max_attitude', 'max att. [deg]', '{:.1f}'), ('altitude_error', 'alt. RMS [mm]', '{:.0f}'),
            ('interaction_force', 'interaction [N]', '{:.0f}'), ('energy', 'energy [kJ]', '{:.1f}'),
-           ('max_slip_ratio', 'max Ft/Fn', '{:.2f}'), ('belly_contacts', 'belly', '{:.0f}'),
+           ('max_slip_ratio', 'max Ft/Fn', '{:.2f}'), ('touchdown_slip_ratio', 'touch-down Ft/Fn', '{:.2f}'),
+           ('belly_contacts', 'belly', '{:.0f}'),
            ('speed', 'speed [m/s]', '{:.3f}')]
 SCALE = {'altitude_error': 1e3, 'energy': 1e-3}
 

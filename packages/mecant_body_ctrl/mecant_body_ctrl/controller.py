@@ -349,7 +349,8 @@ class BodyController:
         No ramp may be running, at least three legs stay, the centre of gravity
         is ``stability_min_margin`` inside their polygon now and when the leg
         will be back (the body moving at its velocity reference), and the QP
-        finds a distribution of the weight over them that asks no leg to pull.
+        finds a distribution of ``1 + gait.load_reserve`` times the weight over
+        them that asks no leg to pull (actuator force left for the corrections).
         """
         if self.ramping():
             return False
@@ -366,8 +367,8 @@ class BodyController:
                 < self.p['distribution.stability_min_margin']:
             return False
         base = R.gravity_wrench(R.gravity_direction(0.0, 0.0), self.mass, self.g, self.cg)
-        try:      # the QP: is there any way of carrying the weight on these feet without pulling (4.3.2)?
-            self._qp_distribute(feet, base, joints)
+        try:      # the QP: can these feet carry the weight, with a reserve, without pulling (4.3.2)?
+            self._qp_distribute(feet, (1.0 + self.p['gait.load_reserve']) * base, joints)
         except (InfeasibleDistribution, ValueError):
             return False
         return True
@@ -431,8 +432,8 @@ class BodyController:
         u_g = R.gravity_direction(roll, pitch)
         base = R.gravity_wrench(u_g, self.mass, self.g, self.cg)
         # Altitude force along the path-frame vertical, attitude torques about body x, y (Eq. 23-24).
-        # The corrections join the operator's share: when the support cannot carry them all
-        # (4.3 feasibility), they are scaled down with it instead of the cycle giving up.
+        # When the support cannot carry everything (4.3 feasibility) the operator's share is
+        # scaled down first, then these corrections, instead of the cycle giving up.
         up = -u_g
         corr = np.zeros(6)
         if self._alt_prev is not None:   # filtered altitude rate for the damping term
@@ -454,7 +455,6 @@ class BodyController:
             oper[5] += self.p['body_control.yaw_rate_gain'] * (self._rate[2] - gyro[2])
         if self.mode == 'utility':
             oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
-        oper = oper + corr
         cg_xy = self.cg[:2]
         failed = []
 
@@ -475,9 +475,16 @@ class BodyController:
             return self._check(f, forces, j, cg_xy)
 
         def feasible(dist):
-            return FZ.feasible_distribution(dist, feet, base, oper, check, cg_xy=cg_xy,
-                                            stabilising_gain=self.p['body_control.stabilising_gain'],
-                                            stabilising_max=self.p['body_control.stabilising_max'])
+            """The largest share of the operator's motion the support carries with the corrections
+            (4.3); when it cannot carry even the corrections alone, the largest share of those."""
+            kw = dict(cg_xy=cg_xy, stabilising_gain=self.p['body_control.stabilising_gain'],
+                      stabilising_max=self.p['body_control.stabilising_max'])
+            first = FZ.feasible_distribution(dist, feet, base + corr, oper, check, **kw)
+            if first[2].feasible or first[3] > 0.0 or not np.any(corr):
+                return first
+            second = FZ.feasible_distribution(dist, feet, base, corr, check, **kw)
+            second[2].messages.append(f'altitude and attitude corrections scaled to {second[3]:.2f}')
+            return (*second[:3], 0.0, second[4])
         forces, wrench, feas, scale, stab = feasible(distribute)
         if (forces is None or feas.upward_force) and self.method != 'qp' and self.leg_mode != 'decomposed':
             # The closed forms know no unilateral support: before holding, ask the QP, which
@@ -601,12 +608,17 @@ class BodyController:
         gain = self.p['body_control.decomposed_admittance']
         if self.leg_mode == 'decomposed' and gain > 0.0 and len(support) >= 2:
             # Feet on the ground cannot follow position targets that disagree: the loops then
-            # push against each other. Each place yields to its leg's share of that internal
-            # force (its thrust less the mean), so the legs push the body, not one another.
+            # push against each other. Each place yields to its thrust beyond its share of the
+            # total, the share in proportion to the leg's vertical force (horizontal forces
+            # parallel to the resultant, 4.3.1): the legs push the body, not one another, and
+            # a lightly loaded foot is not asked to push as hard as a heavily loaded one.
             thrust = {i: (self._to_body.T @ np.r_[self._thrust[i], 0.0])[:2] for i in support}
-            mean = np.mean(list(thrust.values()), axis=0)
+            total = np.sum(list(thrust.values()), axis=0)
+            load = {i: max(float(legs[i].force[2]), 0.0) for i in support}
+            weight = sum(load.values())
             for i in support:
-                self._anchors[i][:2] += gain * (thrust[i] - mean) * dt
+                share = load[i] / weight if weight > 0.0 else 1.0 / len(support)
+                self._anchors[i][:2] += gain * (thrust[i] - share * total) * dt
 
     def _thrusts(self, legs: list[int]) -> np.ndarray:
         """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""

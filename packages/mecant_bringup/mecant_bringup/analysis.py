@@ -264,6 +264,19 @@ def utility_pull(s: Series, settle: float) -> dict:
 
 BELLY_CLEARANCE = 0.03   # [m] body origin within this of its lying altitude counts as a belly contact
 LOADED = 500.0           # [N] feet carrying at least this count for the tangential/normal ratio
+TOUCHDOWN = 0.05         # [s] a foot's first this long on the ground (the impact) is reported apart
+GROUND = 50.0            # [N] a foot carrying more than this is on the ground
+
+
+def _time_on_ground(t: np.ndarray, fn: np.ndarray) -> np.ndarray:
+    """Seconds each foot has been on the ground at each sample (legs, n); -1 in the air."""
+    out = np.full(fn.shape, -1.0)
+    for k, f in enumerate(fn):
+        on = f > GROUND
+        start = np.where(on & ~np.r_[False, on[:-1]], np.arange(len(f)), 0)
+        since = np.maximum.accumulate(start)
+        out[k, on] = t[on] - t[since[on]]
+    return out
 
 
 def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict[str, float]:
@@ -273,7 +286,8 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
     interaction force sum_i |F_h,i| - |sum_i F_h,i| [N] (horizontal force the
     feet spend against each other); actuator energy sum of integral |F v| over
     the 18 actuators [J] (Eq. 8); maximum tangential/normal ratio of loaded
-    feet; belly contacts; achieved speed [m/s].
+    feet on the ground for ``TOUCHDOWN`` or longer (slip risk of the support)
+    and including touch-downs; belly contacts; achieved speed [m/s].
     """
     w = s.t >= settle
     t = s.t[w]
@@ -294,9 +308,11 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
         h = f[:, :, :2]
         out['interaction_force'] = float(np.mean(np.linalg.norm(h, axis=2).sum(0) - np.linalg.norm(h.sum(0), axis=1)))
         fn = f[:, :, 2]
+        ratio = np.linalg.norm(h, axis=2) / np.maximum(fn, 1.0)
         loaded = fn >= LOADED
-        ratio = np.linalg.norm(h, axis=2)[loaded] / fn[loaded]
-        out['max_slip_ratio'] = float(np.max(ratio)) if ratio.size else 0.0
+        supporting = loaded & (_time_on_ground(tt[tt >= settle], fn) >= TOUCHDOWN)
+        out['max_slip_ratio'] = float(np.max(ratio[supporting])) if supporting.any() else 0.0
+        out['touchdown_slip_ratio'] = float(np.max(ratio[loaded])) if loaded.any() else 0.0
     energy = 0.0
     for i in s.leg_joints:
         lt = s.leg_t[i]
@@ -325,8 +341,11 @@ def walk_speed(s: Series, settle: float) -> dict:
 
 
 def slip_ratio(s: Series, settle: float) -> dict:
-    r = walk_figures(s, settle).get('max_slip_ratio', math.inf)
-    return {'max_slip_ratio': _row(r, 0.4, r < 0.4, f'max |F_t| / F_n {r:.2f} of feet carrying >= {LOADED:.0f} N')}
+    f = walk_figures(s, settle)
+    r = f.get('max_slip_ratio', math.inf)
+    return {'max_slip_ratio': _row(r, 0.4, r < 0.4, f'max |F_t| / F_n {r:.2f} of supporting feet carrying '
+                                   f'>= {LOADED:.0f} N ({f.get("touchdown_slip_ratio", math.inf):.2f} including '
+                                   f'the first {1e3 * TOUCHDOWN:.0f} ms of a touch-down)')}
 
 
 def walk_attitude(s: Series, settle: float) -> dict:

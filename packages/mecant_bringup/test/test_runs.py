@@ -63,3 +63,25 @@ def test_attitude_recovery_measures_from_the_peak_back_into_the_dead_zone():
     assert r[0] == pytest.approx(0.76, abs=0.02) and r[2]          # 5 deg peak to 0.5 deg: 76 samples
     slow = np.concatenate([np.zeros(300), np.linspace(0, 5, 30), np.linspace(5, 0.2, 200), np.full(100, 0.2)])
     assert not A.attitude_recovery(series(slow), settle=1.0)['roll_recovery'][2]
+
+
+def test_time_on_ground_restarts_at_every_touch_down():
+    t = np.arange(10) * 0.01
+    fn = np.array([[0, 600, 600, 600, 0, 0, 700, 700, 700, 700]], float)
+    on = A._time_on_ground(t, fn)[0]
+    assert on[:4] == pytest.approx([-1, 0.0, 0.01, 0.02])
+    assert on[4] == -1 and on[6:] == pytest.approx([0.0, 0.01, 0.02, 0.03])
+
+
+def test_slip_risk_is_of_the_supporting_feet_the_touch_down_peak_apart():
+    s = series(np.zeros(200))
+    force = np.tile([100.0, 0.0, 2000.0], (200, 1))      # 0.05 of the normal force ...
+    force[:100] = 0.0                                    # ... after a touch-down at 1 s
+    force[100:102] = [560.0, 0.0, 700.0]                 # whose impact skids (0.8 for 20 ms)
+    s.true_t = {i: s.t for i in range(1, 7)}
+    s.true = {i: force for i in range(1, 7)}
+    f = A.walk_figures(s, settle=0.5)
+    assert f['max_slip_ratio'] == pytest.approx(0.05)
+    assert f['touchdown_slip_ratio'] == pytest.approx(0.8)
+    row = A.slip_ratio(s, 0.5)['max_slip_ratio']
+    assert row[2] and '0.80 including the first 50 ms' in row[3]

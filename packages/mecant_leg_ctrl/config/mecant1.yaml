@@ -172,6 +172,8 @@
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
       duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
                                    #     below the duty time a step leaves ((1 + placement) r / v = 4.25 s at 0.1 m/s)
+      load_reserve: 0.15           # [-] a step is taken only if the legs that stay can carry 1.15 x the weight:
+                                   #     actuator force left for the attitude corrections (4.3). est.
       placement: 0.7               # [-] landing point ahead of the CWV centre, fraction of the radius
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp

@@ -179,6 +179,7 @@ SCHEMA: dict[str, Spec] = {
     'gait.search_depth': _f('how far below the expected ground a foot searches [m]', 0.0, 0.5),
     'gait.duty_horizon': _f('free gait: a support leg with less duty time than this steps [s]', 0.0, 30.0),
     'gait.placement': _f('landing point ahead of the CWV centre, fraction of its radius [-]', 0.0, 1.0),
+    'gait.load_reserve': _f('the legs that stay must carry this much more than the weight [-]', 0.0, 1.0),
     'body_control.stabilising_gain': _f('stabilising force gain [N/m] (4.3)', 0.0, 1e6),
     'body_control.stabilising_max': _f('stabilising force cap [N]', 0.0, 1e5),
     'distribution.method': Spec(str, 'leg force distribution (4.3)', choices=('pseudoinverse', 'two_phase', 'qp'),
