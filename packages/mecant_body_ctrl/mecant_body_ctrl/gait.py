@@ -6,9 +6,10 @@ the velocity references and a feasibility test of candidate support sets;
 the gait answers with the legs to hold in the air and their foot targets.
 Loading and unloading (the force ramps of 4.4) are the body controller's.
 
-* ``tripod`` and ``wave``: periodic gaits, a fixed order of step groups
-  (tripods {1, 4, 5} / {2, 3, 6}; wave 5, 3, 1, 6, 4, 2 - back to front,
-  left then right);
+* ``tripod``, ``tetrapod`` and ``wave``: periodic gaits, a fixed order of
+  step groups (tripods {1, 4, 5} / {2, 3, 6}; pairs {3, 6}, {1, 4}, {2, 5},
+  four legs always down as MECANT I usually walked (4.3); wave 5, 3, 1, 6,
+  4, 2 - back to front, left then right);
 * ``free``: after Halme et al. (1993) as summarised in 1.1.4 and 6.1: every
   supporting foot has a predicted *duty time* to the boundary of its
   constrained working volume (CWV); the leg closest to zero is lifted first,
@@ -34,7 +35,8 @@ __all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'KINDS', 'NEIGHBOURS', 'G
 
 KINDS = ('free', 'tripod', 'tetrapod', 'wave')
 #: Step groups of the periodic gaits, in order.
-GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'tetrapod': [(3, 6), (1, 4), (2, 5)], 'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
+GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'tetrapod': [(3, 6), (1, 4), (2, 5)],
+          'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
 #: Legs whose feet are next to each other (front-back along a side, left-right across).
 NEIGHBOURS = {1: (2, 3), 2: (1, 4), 3: (1, 4, 5), 4: (2, 3, 6), 5: (3, 6), 6: (4, 5)}
 LIFT, TRANSFER = 0.25, 0.75     # phase fractions where lifting ends and placing starts

@@ -154,8 +154,9 @@
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
                                   # horizontal position held where each foot landed (6.2); position: the baseline,
                                   # every actuator position-controlled (feet at the altitude reference)
-      decomposed_admittance: 1.0e-3  # [m/(N s)] decomposed (6.2): a horizontal place moves this fast per newton of its
-                                  # leg's thrust beyond the mean (the legs' internal force). est.
+      decomposed_admittance: 3.0e-4  # [m/(N s)] decomposed (6.2): a horizontal place moves this fast per newton of its
+                                  # leg's thrust beyond its share (the legs' internal force). est.: 1e-3 went
+                                  # unstable with the graph's message delays (28 deg of pitch)
       thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
       velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.
