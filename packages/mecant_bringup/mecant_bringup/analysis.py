@@ -264,7 +264,9 @@ def utility_pull(s: Series, settle: float) -> dict:
 
 BELLY_CLEARANCE = 0.03   # [m] body origin within this of its lying altitude counts as a belly contact
 LOADED = 500.0           # [N] feet carrying at least this count for the tangential/normal ratio
-TOUCHDOWN = 0.05         # [s] a foot's first this long on the ground (the impact) is reported apart
+TOUCHDOWN = 0.1          # [s] a foot's first this long on the ground is its touch-down, reported apart: the
+                         # leg is position-controlled until the body controller has seen the contact
+                         # (40 ms sensor period + 33 ms body cycle + the servo's)
 GROUND = 50.0            # [N] a foot carrying more than this is on the ground
 
 
@@ -287,7 +289,8 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
     feet spend against each other); actuator energy sum of integral |F v| over
     the 18 actuators [J] (Eq. 8); maximum tangential/normal ratio of loaded
     feet on the ground for ``TOUCHDOWN`` or longer (slip risk of the support)
-    and including touch-downs; belly contacts; achieved speed [m/s].
+    and including touch-downs; belly contacts; achieved speed while the
+    dead-man is held [m/s].
     """
     w = s.t >= settle
     t = s.t[w]
@@ -298,8 +301,13 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
     out['altitude_error'] = float(np.sqrt(np.mean((s.altitude[w] - ref) ** 2)))
     low = s.altitude[w] < belly_altitude + BELLY_CLEARANCE
     out['belly_contacts'] = float(np.sum(low[1:] & ~low[:-1]) + (1 if len(low) and low[0] else 0))
-    dist = float(np.linalg.norm(s.xy[w][-1] - s.xy[w][0])) if w.sum() > 1 else 0.0
-    out['speed'] = dist / max(1e-9, t[-1] - t[0]) if len(t) > 1 else 0.0
+    walk = w.copy()       # the speed is over the time the operator asks to walk (dead-man held)
+    if len(s.body_t) and s.deadman.any():
+        held = s.body_t[s.deadman]
+        walk &= (s.t >= held[0]) & (s.t <= held[-1])
+    tw = s.t[walk]
+    dist = float(np.linalg.norm(s.xy[walk][-1] - s.xy[walk][0])) if walk.sum() > 1 else 0.0
+    out['speed'] = dist / max(1e-9, tw[-1] - tw[0]) if len(tw) > 1 else 0.0
     legs = [i for i in range(1, 7) if i in s.true]
     if legs:
         n = min(len(s.true[i]) for i in legs)

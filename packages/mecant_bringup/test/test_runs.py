@@ -84,4 +84,13 @@ def test_slip_risk_is_of_the_supporting_feet_the_touch_down_peak_apart():
     assert f['max_slip_ratio'] == pytest.approx(0.05)
     assert f['touchdown_slip_ratio'] == pytest.approx(0.8)
     row = A.slip_ratio(s, 0.5)['max_slip_ratio']
-    assert row[2] and '0.80 including the first 50 ms' in row[3]
+    assert row[2] and '0.80 including the first 100 ms' in row[3]
+
+
+def test_walking_speed_is_over_the_time_the_dead_man_is_held():
+    s = series(np.zeros(1000))                        # 10 s
+    s.xy = np.c_[np.clip(s.t - 2.0, 0.0, 6.0) * 0.1, np.zeros(1000)]   # 0.1 m/s from 2 s to 8 s
+    s.body_t = s.t
+    s.deadman = (s.t >= 2.0) & (s.t < 8.0)
+    s.altitude_ref = np.full(1000, 0.61)
+    assert A.walk_figures(s, settle=0.5)['speed'] == pytest.approx(0.1, rel=0.01)
