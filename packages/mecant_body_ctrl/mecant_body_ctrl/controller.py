@@ -474,31 +474,31 @@ class BodyController:
                 return out
             return self._check(f, forces, j, cg_xy)
 
-        def feasible(dist):
-            """The largest share of the operator's motion the support carries with the corrections
-            (4.3); when it cannot carry even the corrections alone, the largest share of those."""
-            kw = dict(cg_xy=cg_xy, stabilising_gain=self.p['body_control.stabilising_gain'],
-                      stabilising_max=self.p['body_control.stabilising_max'])
-            first = FZ.feasible_distribution(dist, feet, base + corr, oper, check, **kw)
-            if first[2].feasible or first[3] > 0.0 or not np.any(corr):
-                return first
-            second = FZ.feasible_distribution(dist, feet, base, corr, check, **kw)
-            second[2].messages.append(f'altitude and attitude corrections scaled to {second[3]:.2f}')
-            return (*second[:3], 0.0, second[4])
-        forces, wrench, feas, scale, stab = feasible(distribute)
-        if (forces is None or feas.upward_force) and self.method != 'qp' and self.leg_mode != 'decomposed':
-            # The closed forms know no unilateral support: before holding, ask the QP, which
-            # finds a distribution without pulling legs whenever one exists (4.3.2).
-            def by_qp(f, w):
+        qp_used = []
+
+        def carried(f, w, j=joints, h=thrust):
+            """The chosen distribution; where a closed form asks a leg to pull, the QP, which
+            finds a distribution without pulling legs whenever one exists (4.3.2)."""
+            out = distribute(f, w, j, h)
+            if (out is None or check(f, out, j).upward_force) and self.method != 'qp' \
+                    and self.leg_mode != 'decomposed':
                 try:
-                    return self._qp_distribute(f, w, joints)
+                    out = self._qp_distribute(f, w, j)
+                    qp_used.append(True)
                 except (InfeasibleDistribution, ValueError) as exc:
                     failed.append(str(exc))
-                    return None
-            qp_result = feasible(by_qp)
-            if qp_result[0] is not None and not qp_result[2].upward_force:
-                forces, wrench, feas, scale, stab = qp_result
-                msgs.append('closed-form distribution infeasible: QP used')
+            return out
+
+        # 4.3: the largest share of the operator's motion the support carries with the
+        # corrections; when it cannot carry even the corrections alone, the largest share of those.
+        kw = dict(cg_xy=cg_xy, stabilising_gain=self.p['body_control.stabilising_gain'],
+                  stabilising_max=self.p['body_control.stabilising_max'])
+        forces, wrench, feas, scale, stab = FZ.feasible_distribution(carried, feet, base + corr, oper, check, **kw)
+        if not feas.feasible and scale == 0.0 and np.any(corr):
+            forces, wrench, feas, share, stab = FZ.feasible_distribution(carried, feet, base, corr, check, **kw)
+            msgs.append(f'altitude and attitude corrections scaled to {share:.2f}')
+        if qp_used:
+            msgs.append('closed-form distribution infeasible: QP used')
         if scale < 1.0:
             msgs.append(f'operator share scaled to {scale:.2f}: ' + '; '.join(feas.messages))
         # A leg cannot grip the ground: such a solution is never commanded (4.3). An actuator
@@ -507,14 +507,6 @@ class BodyController:
             out = self._hold(t0, support, f_roll, f_pitch, msgs + ['infeasible distribution: holding last safe forces'])
             feas.change_support_set = True
             out.feasibility = feas
-            return out
-        def carried(f, w, j, h):   # a ramp's distributions: the closed form, else the QP (as above)
-            out = distribute(f, w, j, h)
-            if (out is None or check(f, out, j).upward_force) and self.leg_mode != 'decomposed':
-                try:
-                    out = self._qp_distribute(f, w, j)
-                except (InfeasibleDistribution, ValueError) as exc:
-                    failed.append(str(exc))
             return out
         forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, carried, check)
         result = {i: forces[k] for k, i in enumerate(support)}
