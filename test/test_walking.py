@@ -38,14 +38,17 @@ def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):
-    """The thesis's claim (issue 7), on the ROS graph and from the bags: walk_soft, same seeded run."""
+    """The thesis's claim (issue 7), on the ROS graph and from the bags: walk_soft, same seeded run,
+    both force-controlled schemes against the position-controlled baseline."""
     run = load_run('walk_soft')
     f = {}
-    for scheme in ('support', 'position'):
+    for scheme in ('support', 'decomposed', 'position'):
         bag = tmp_path / scheme
         record_run(run, bag, 20.0, overrides={'body_control.leg_mode': scheme})
         f[scheme] = A.walk_figures(A.read_bag(bag), run.settle)
-    s, p = f['support'], f['position']
-    assert s['belly_contacts'] == 0
-    assert s['rms_roll'] <= 0.5 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], f
-    assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], f
+    p = f['position']
+    for scheme in ('support', 'decomposed'):
+        s = f[scheme]
+        assert s['belly_contacts'] == 0 and s['max_attitude'] < 3.0, (scheme, f)
+        assert s['rms_roll'] <= 0.5 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
+        assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
