@@ -25,8 +25,9 @@ from .errors import InfeasibleDistribution
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
-SENSOR_FAULTS = (1, 3)
-REACH = 1.5          # a supporting foot may go this many CWV radii from its centre before the body waits   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
+SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
+SHIFT_SPEED = 0.05    # [m/s] a body waiting for a leg that cannot step moves over the other legs this fast
+REACH = 1.5          # a supporting foot may go this many CWV radii from its centre before the body waits
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
 
 
@@ -147,6 +148,7 @@ class BodyController:
         self._gait_targets: dict[int, np.ndarray] = {}
         self._held = False
         self._walk_scale = 1.0
+        self._walk_shift = np.zeros(2)
         self._feet_before: dict[int, np.ndarray] = {}
         self.velocity_estimate = np.zeros(2)
 
@@ -342,6 +344,26 @@ class BodyController:
                             G.foot_velocity(fresh[i].foot, velocity, yaw_rate), limit)
                 for i in self.gait.duty if i not in targets]
         self._walk_scale = float(np.clip(min(duty) / (0.5 * step), 0.0, 1.0)) if duty else 1.0
+        self._walk_shift = self._shift_over_support(fresh, moving and not targets and self._walk_scale == 0.0)
+
+    def _shift_over_support(self, legs: dict[int, LegInput], stuck: bool) -> np.ndarray:
+        """Velocity [m/s] that moves a waiting body over the legs that must carry it next.
+
+        The body waits for a foot at its reach, and that leg cannot step: the
+        others would leave the centre of gravity too close to the edge of
+        their polygon. The body is moved towards the centre of that polygon
+        until the step is possible (4.3: the body moved "to a position, where
+        force references are feasible").
+        """
+        if not stuck or not self.gait.duty:
+            return np.zeros(2)
+        urgent = min(self.gait.duty, key=self.gait.duty.get)
+        stay = [leg.foot for i, leg in legs.items() if i != urgent and leg.contact]
+        if len(stay) < 3:
+            return np.zeros(2)
+        away = FZ.support_centre(np.array(stay)) - self.cg[:2]
+        dist = float(np.linalg.norm(away))
+        return SHIFT_SPEED * away / dist * min(1.0, dist / 0.05) if dist > 1e-6 else np.zeros(2)
 
     def can_lift(self, legs: dict[int, LegInput], lift: list[int]) -> bool:
         """The free gait's test of a candidate support set (6.1): the legs that stay carry the weight.
@@ -425,6 +447,8 @@ class BodyController:
         ramp = dt / 0.5
         go = self._walk_scale if self.mode == 'walk' else 1.0
         want_v = go * op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
+        if self.mode == 'walk' and op.deadman:
+            want_v = want_v + np.r_[self._walk_shift, 0.0]
         want_w = go * op.rate if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
         vmax, wmax = np.asarray(self.p['body_control.max_speed']), np.asarray(self.p['body_control.max_rate'])
         self._velocity += np.clip(want_v - self._velocity, -ramp * vmax, ramp * vmax)

@@ -173,3 +173,15 @@ def test_decomposed_places_yield_to_the_force_the_legs_spend_against_each_other(
     # loop pushes the ground backward less; standing still, the others' places move back.
     assert moved[0] > 0.005 and abs(moved[1]) < 1e-6
     assert out.positions[2][0] < CENTRES[1][0]
+
+
+def test_a_body_waiting_for_a_leg_that_cannot_step_moves_over_the_others():
+    c = BodyController(P)
+    feet = {i: CENTRES[i - 1] + [0.25, 0, 0] for i in range(1, 7)}   # 1-4, 6 stepped far ahead ...
+    feet[5] = CENTRES[4] - [0.42, 0, 0]                                 # ... leg 5 is left at its reach
+    legs = {i: LegInput(f, np.array([0.3, 0.3, 0.0]), 0.0) for i, f in feet.items()}
+    c.gait.duty = {i: (0.0 if i == 5 else 3.0) for i in feet}
+    assert not c.can_lift(legs, [5])                         # without 5 the cg is at the polygon's edge
+    v = c._shift_over_support(legs, stuck=True)
+    assert v[0] > 0.02 and np.linalg.norm(v) <= 0.05 + 1e-9  # forward, over the legs that stay
+    assert np.all(c._shift_over_support(legs, stuck=False) == 0.0)
