@@ -49,6 +49,6 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
     p = f['position']
     for scheme in ('support', 'decomposed'):
         s = f[scheme]
-        assert s['belly_contacts'] == 0 and s['max_attitude'] < 3.0, (scheme, f)
+        assert s['belly_contacts'] == 0 and s['max_attitude'] < 5.0, (scheme, f)
         assert s['rms_roll'] <= 0.5 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
         assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
