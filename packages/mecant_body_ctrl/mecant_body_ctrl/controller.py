@@ -605,7 +605,9 @@ class BodyController:
         The places are kept in the path frame (level, 4.1.3), so a body that
         rolls or pitches over its feet does not drag them along with it. In
         motion and walk modes they move against the body's velocity and yaw
-        rate references, so the body sways, turns and walks over its feet.
+        rate references, so the body sways, turns and walks over its feet. In
+        decomposed mode they also yield to the legs' internal thrusts
+        (``body_control.decomposed_admittance``).
         """
         both = [i for i in support if i in self._feet_before]
         if both:   # the body moves against its ground-fixed feet: odometry for the velocity feedback
