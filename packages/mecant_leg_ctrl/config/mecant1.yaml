@@ -143,7 +143,8 @@
       rules_attitude_4: [0.0087, 1680.0, 1680.0, 0.0, 0.75, 0.015, 0.02, 560.0, 3.0, 2.0, 0.15, 2.0, 56000.0, 3.0]
       ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
       altitude_damping: 15000.0   # [N/(m/s)] rate damping of the altitude, every body cycle, added to the rules. est.
-      attitude_damping: [7500.0, 8000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.
+      attitude_damping: [7500.0, 8000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.:
+                                  # with 6 000 the roll rang after a couple (recovery 0.4-1.1 s), 12 000 oscillated
       altitude_stiffness: 60000.0 # [N/m] altitude error stiffness every body cycle, added to the rules. est.
       attitude_stiffness: [150000.0, 80000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
                                   # pitch softer: 150 000 on I_yy = 824 kg m^2 is a 2.1 Hz mode the force loops' lag
