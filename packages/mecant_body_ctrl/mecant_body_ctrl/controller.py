@@ -142,6 +142,7 @@ class BodyController:
         self.lifted: dict[int, np.ndarray | None] = {}    # leg -> foot target in the air (None: not yet captured)
         self._unloading: dict[int, float] = {}             # leg -> time its unloading ramp started (4.4)
         self._loading: dict[int, float] = {}               # leg -> time it landed: loading ramp (4.4)
+        self._landing_force: dict[int, float] = {}         # leg -> vertical force it carried as it landed [N]
         self._support_before: set[int] | None = None
         self._supported_at: dict[int, float] = {}            # leg -> last time it was in the support
         self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']))
@@ -230,7 +231,9 @@ class BodyController:
         for i in out:   # a leg back after more than a ramp time away has landed: load it (a flicker is not)
             if (self._support_before is not None and i not in self._support_before and i not in self.lifted
                     and t - self._supported_at.get(i, -math.inf) > ramp):
-                self._loading.setdefault(i, t)
+                if i not in self._loading:
+                    self._loading[i] = t
+                    self._landing_force[i] = float(legs[i].force[2])
             self._supported_at[i] = t
         self._loading = {i: s for i, s in self._loading.items() if i in out and t - s < ramp - 1e-9}
         self._support_before = set(out)
@@ -549,6 +552,7 @@ class BodyController:
         moving = [k for k, i in enumerate(support) if i in self.lifted or i in self._loading]
         if not moving:
             return forces
+        self._start_loading(t, support, forces)
         stay = [k for k in range(len(support)) if k not in moving]
         rest = distribute(feet[stay], wrench, joints[stay], thrust[stay]) if len(stay) >= 3 else None
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
@@ -560,6 +564,20 @@ class BodyController:
         blended = w * forces
         blended[stay] += (1.0 - w) * rest
         return blended
+
+    def _start_loading(self, t: float, support: list[int], forces: np.ndarray) -> None:
+        """A landed leg's loading ramp starts from the force it already carries (4.4).
+
+        The touch-down itself loads the foot (the search pushes down until the
+        contact is seen); starting the ramp at zero would take that force off
+        again, and a foot whose normal force falls while its tangential force
+        has not yet followed slips.
+        """
+        ramp = self.p['body_control.support_ramp_time']
+        for k, i in enumerate(support):
+            f = self._landing_force.pop(i, None)
+            if f is not None and i in self._loading and forces[k][2] > 0.0:
+                self._loading[i] = t - float(np.clip(f / forces[k][2], 0.0, 1.0)) * ramp
 
     def _stay(self, t: float, leg: int) -> None:
         """The others cannot carry the wrench without ``leg`` (4.3): a step of the gait is called

@@ -46,7 +46,11 @@
       rot_displacement: 1.619e-5   # [m^3/rad] 421 N m / 260 bar, symmetric motor (1.2.1)
       bulk_modulus: 1.4e+9          # [Pa] mineral oil (Watton 1989)
       hose_volume: 4.0e-4          # [m^3] per chamber, hose + pipe. est.: 3 m of 13 mm hose
-      hose_compliance: 2.0e-12     # [m^3/Pa] dV_hose of Eq. 65-68. Calibrated between Fig. 44 (open-loop 20 -> 50 mV: ~4 s, ours 2.8 s) and Fig. 65 (100 ms): docs/HYDRAULICS.md
+      hose_compliance: [2.0e-12, 2.0e-12, 2.0e-13]  # [m^3/Pa] dV_hose of Eq. 65-68 per chamber: radial, vertical, rotary.
+                                   # Cylinders calibrated between Fig. 44 (open-loop 20 -> 50 mV: ~4 s, ours 2.8 s) and
+                                   # Fig. 65 (100 ms): docs/HYDRAULICS.md. Rotary est.: the expansion of 3 m of 1/2" hose
+                                   # (~0.7 cm^3/m per 100 bar); the cylinders' lumped value on its 16 cm^3/rad would store
+                                   # 0.25 rad of oil at 20 bar (a leg swinging on a 0.3 Hz spring, no yaw stiffness)
       valve_gain: [0.8e-8, 2.2e-8, 1.2e-9]  # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: ~300 mm/s unloaded piston at 5 V (5.3.5); rotary ~1 rad/s
       valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
       valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35)
@@ -103,10 +107,17 @@
       ff_speed_threshold: 0.02     # [m/s] (rotary: rad/s) speeds below are "at rest" (static case)
       speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
       contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
-      position_gain: [20.0, 100.0, 10.0]   # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
-      position_damping: [200.0, 0.0, 60.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.
-      swing_damping: [0.0, 0.0, 60.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: the rotary axis swings the leg's inertia. est.
-      swing_gain: [40.0, 100.0, 40.0]      # [V/m, V/m, V/rad] position mode (swing, placement, the baseline): stiff enough that a foot in the air reaches its target within a step. est.
+      position_gain: [20.0, 100.0, 4.0]    # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
+      position_damping: [200.0, 0.0, 10.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.: rotary 60 limit-cycles its ~1 Hz oil mode
+      swing_damping: [0.0, 0.0, 10.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.
+      swing_gain: [40.0, 100.0, 4.0]       # [V/m, V/m, V/rad] position mode (swing, placement, the baseline). est.: the rotary
+                                           # soft (its feedforward moves it): a leg on the rotary's oil spring rings at ~1 Hz
+      swing_feedforward: [0.0, 0.0, 3.5]   # [V/(m/s), V/(m/s), V/(rad/s)] position mode: voltage per reference speed, about the
+                                           # inverse of the unloaded speed (rotary 1.64 rad/s at 5 V)
+      swing_pressure_feedback: [0.0, 0.0, 0.015]  # [V/N, V/N, V/(N m)] position mode: transient pressure feedback (actuator force
+                                           # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
+                                           # halves the rotary's residual speed 0.1-0.4 s after a transfer (0.24 -> 0.11 m/s)
+      swing_pressure_time: 1.0             # [s] low-pass of that feedback
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
                                            # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
     body_control:
@@ -166,17 +177,18 @@
     gait:
       # Walking (6.1, 1.1.4; Halme et al. 1993). est. unless noted.
       kind: "free"                 # free | tripod | wave
-      cwv_radius: 0.25             # [m] constrained working volume of each foot: a cylinder about machine.nominal_feet
+      cwv_radius: 0.28             # [m] constrained working volume of each foot: a cylinder about machine.nominal_feet
                                    #     (feet 0.715 m apart along a side: two radii must fit between them)
-      swing_time: 1.0              # [s] lift + transfer + place
+      swing_time: 1.2              # [s] lift + transfer + place. est.: the transfer (60 % of it) turns a leg ~0.45 rad; the
+                                   #     rotary axis (~1 Hz on its oil) settles before touch-down only if it takes 0.7 s
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
       search_speed: 0.15           # [m/s] a foot that has not found the ground keeps going down this fast
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
       duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
-                                   #     below the duty time a step leaves ((1 + placement) r / v = 4.25 s at 0.1 m/s)
+                                   #     below the duty time a step leaves ((1 + placement) r / v = 5.3 s at 0.1 m/s)
       load_reserve: 0.15           # [-] a step is taken only if the legs that stay can carry 1.15 x the weight:
                                    #     actuator force left for the attitude corrections (4.3). est.
-      placement: 0.7               # [-] landing point ahead of the CWV centre, fraction of the radius
+      placement: 0.9               # [-] landing point ahead of the CWV centre, fraction of the radius
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp
       plane: "force_normal"        # body | terrain | force_normal (4.3.1)

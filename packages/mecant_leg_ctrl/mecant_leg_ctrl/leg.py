@@ -101,6 +101,10 @@ class LegController:
         self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
         self.kv = np.asarray(p['leg_control.position_damping'], float)
         self.kv_swing = np.asarray(p['leg_control.swing_damping'], float)
+        self.kf_swing = np.asarray(p['leg_control.swing_feedforward'], float)
+        self.kp_swing = np.asarray(p['leg_control.swing_pressure_feedback'], float)
+        self.tp_swing = p['leg_control.swing_pressure_time']
+        self._slow_force: np.ndarray | None = None   # low-passed actuator force of the pressure feedback
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
         self.controller = make_controller(p['leg_control.controller'], p)
@@ -158,19 +162,34 @@ class LegController:
             self.hold = joints.copy()
         return self.kx * (self.hold - joints)
 
-    def _position_loop(self, joints, goal, gain, damping, velocity) -> np.ndarray:
-        """Rate-limited reference (bumpless from the current position), a P loop and rate damping.
+    def _position_loop(self, joints, goal, gain, damping, velocity, feedforward=0.0) -> np.ndarray:
+        """Rate-limited reference (bumpless from the current position), a P loop, rate damping
+        and a feedforward of the reference speed.
 
         A valve-controlled actuator integrates its command, so P alone leaves
         the body swinging on the oil of its decomposed legs (6.2) and a swinging
         leg overshooting on the rotary axis; the damping on the measured piston
-        speed takes that out.
+        speed takes that out. The feedforward is the voltage that moves the
+        unloaded actuator at the reference speed (the valve's flow gain), so
+        the P loop only corrects and can stay soft: a leg swinging its inertia
+        on the oil spring of the rotary actuator (~1 Hz) rings at stiffer gains.
         """
         if self.target is None:
             self.target = joints.copy()
         step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
         self.target = self.target + step
-        return gain * (self.target - joints) - damping * (np.asarray(velocity, float) - step / self.dt)
+        rate = step / self.dt
+        return gain * (self.target - joints) + damping * (rate - np.asarray(velocity, float)) + feedforward * rate
+
+    def _force_change(self, est) -> np.ndarray:
+        """Actuator force minus its low-pass (``swing_pressure_time``): the transient of the pressure
+        feedback that damps a swinging leg on its oil spring (the rotary axis rings at ~1 Hz
+        with its 40 ms servo); the steady load (weight, friction) passes without a position error.
+        """
+        if self._slow_force is None:
+            self._slow_force = np.asarray(est, float).copy()
+        self._slow_force += min(1.0, self.dt / self.tp_swing) * (est - self._slow_force)
+        return est - self._slow_force
 
     def _enter(self, mode: int, joints):
         if mode == self.mode:
@@ -178,6 +197,7 @@ class LegController:
         self.controller.reset(self.voltage)
         self.feedforward.reset()
         self.target, self.nominal = None, joints.copy()
+        self._slow_force = None
         if mode != MODE_IDLE:
             self.hold = None
         self.mode = mode
@@ -226,8 +246,8 @@ class LegController:
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
         if self.mode == MODE_POSITION:
-            return self._out(self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity),
-                             status)
+            u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kf_swing)
+            return self._out(u - self.kp_swing * self._force_change(est), status)
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
             ref = self.feedforward.update(now, ref, reading.velocity)

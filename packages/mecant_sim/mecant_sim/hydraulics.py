@@ -76,12 +76,12 @@ class ActuatorParams:
     mass: np.ndarray         # [kg]
     k_leg: np.ndarray        # [N/m]
     c_leg: np.ndarray        # [N s/m]
+    hose_c: np.ndarray       # [m^3/Pa] hose compliance dV_hose per chamber (Eq. 65-68)
     axis: np.ndarray         # 0 horizontal, 1 vertical, 2 rotary
     supply: float = 26.5e6
     max_pressure: float = 3.2e7
     bulk: float = 1.4e9
     hose_volume: float = 4e-4
-    hose_compliance: float = 2e-12
     deadzone: float = 0.02
     underlap: float = 0.15
     leakage: float = 0.0
@@ -119,10 +119,10 @@ class ActuatorParams:
                    k_f=by_axis(h + 'valve_gain'), coulomb=by_axis(h + 'coulomb_friction'),
                    stiction=by_axis(h + 'stiction_friction'), viscous=by_axis(h + 'viscous_friction'),
                    mass=by_axis(h + 'piston_mass'), k_leg=by_axis(h + 'leg_stiffness'),
-                   c_leg=by_axis(h + 'leg_damping'), axis=axes,
+                   c_leg=by_axis(h + 'leg_damping'), hose_c=by_axis(h + 'hose_compliance'), axis=axes,
                    supply=p[h + 'supply_pressure'], max_pressure=p[h + 'max_pressure'],
                    bulk=p[h + 'bulk_modulus'], hose_volume=p[h + 'hose_volume'],
-                   hose_compliance=p[h + 'hose_compliance'], deadzone=p[h + 'valve_deadzone'],
+                   deadzone=p[h + 'valve_deadzone'],
                    underlap=p[h + 'valve_underlap'], leakage=p[h + 'leakage'],
                    vapour=p[h + 'vapour_pressure'], v_stick=p[h + 'stiction_velocity'],
                    pump_flow=p[h + 'pump_flow'], pump_band=p[h + 'pump_band'],
@@ -217,8 +217,9 @@ class HydraulicModel:
 
 
 # -- the kernel: scalar code per actuator, compiled by numba when available --
-_COLUMNS = ('area_a', 'area_b', 'lo', 'hi', 'k_f', 'coulomb', 'stiction', 'viscous', 'mass', 'k_leg', 'c_leg')
-_SHARED = ('underlap', 'leakage', 'bulk', 'hose_volume', 'hose_compliance', 'vapour', 'max_pressure', 'v_stick')
+_COLUMNS = ('area_a', 'area_b', 'lo', 'hi', 'k_f', 'coulomb', 'stiction', 'viscous', 'mass', 'k_leg', 'c_leg',
+            'hose_c')
+_SHARED = ('underlap', 'leakage', 'bulk', 'hose_volume', 'vapour', 'max_pressure', 'v_stick')
 
 
 def _njit(fn):
@@ -238,10 +239,9 @@ def _root(dp):
 @_njit
 def _deriv(x, v, pa, pb, u, ps, xl, vl, c, sh):
     """d/dt (x, v, p_a, p_b) and the supply flow of one actuator (Eq. 62-69)."""
-    area_a, area_b, lo, hi, k_f, coulomb, stiction, viscous, mass, k_leg, c_leg = (
-        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10])
-    underlap, leakage, bulk, hose, hose_c, vapour, pmax, v_stick = (
-        sh[0], sh[1], sh[2], sh[3], sh[4], sh[5], sh[6], sh[7])
+    area_a, area_b, lo, hi, k_f, coulomb, stiction, viscous, mass, k_leg, c_leg, hose_c = (
+        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11])
+    underlap, leakage, bulk, hose, vapour, pmax, v_stick = sh[0], sh[1], sh[2], sh[3], sh[4], sh[5], sh[6]
     open_pa = max(underlap + u, 0.0)            # P->A and B->T edges
     open_pb = max(underlap - u, 0.0)            # P->B and A->T edges
     in_a = k_f * open_pa * _root(ps - pa)       # dp < 0: back into the supply (flow reversal)
@@ -287,8 +287,8 @@ def _rk4(dt, u, xl, vl, ps, x, v, pa, pb, table, shared):
             vn = 0.0
         x[i] = min(max(xn, lo), hi)
         v[i] = vn
-        pa[i] = min(max(a0 + dt / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]), shared[5]), shared[6])
-        pb[i] = min(max(b0 + dt / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]), shared[5]), shared[6])
+        pa[i] = min(max(a0 + dt / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]), shared[4]), shared[5])
+        pb[i] = min(max(b0 + dt / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]), shared[4]), shared[5])
         total += (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]) / 6.0
     return total
 
