@@ -5,7 +5,7 @@ import pytest
 from mecant_body_ctrl.controller import Operator
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
-from mecant_bringup.offline import OfflineMachine
+from mecant_bringup.offline import OfflineMachine, swing_transfer
 from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
@@ -55,3 +55,20 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
         # (docs/WALKING.md), so the test checks the roll with room for that spread.
         assert s['rms_roll'] <= 0.65 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
         assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
+
+
+#: The position-mode servo before issue 7's touch-down work: P + damping on the rotary, no feedforward
+#: nor pressure feedback, the cylinders' lumped hose compliance on the rotary motor too.
+OLD_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
+             'leg_control.position_feedforward': [0.0, 0.0, 0.0],
+             'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
+
+
+@pytest.mark.parametrize('leg', [3, 5])
+def test_a_swinging_leg_comes_to_rest_before_the_gait_sets_it_down(leg):
+    """A 0.45 m transfer in the gait's 0.72 s: 0.1-0.4 s later (the touch-down) the foot is within
+    6 cm of its goal and moves less than half as fast over the ground as with the old servo."""
+    new = swing_transfer(params.load(), leg, 0.45, 0.72)
+    old = swing_transfer(params.load(overrides=OLD_SWING), leg, 0.45, 0.72)
+    assert new['error'] < 0.06 and new['residual_speed'] < 0.45, new
+    assert new['residual_speed'] < 0.5 * old['residual_speed'], (new, old)

@@ -140,12 +140,14 @@ class Gait:
         self.centres = np.asarray(centres, float).reshape(6, 3)
         self.swings: dict[int, Swing] = {}
         self._landed: dict[int, float] = {}
+        self._touched: dict[int, float] = {}     # leg -> foot height (body frame) when it last touched down
         self._group = 0
         self.duty: dict[int, float] = {}
 
     def reset(self) -> None:
         self.swings.clear()
         self._landed.clear()
+        self._touched.clear()
         self._group = 0
 
     def goal(self, leg: int, velocity, yaw_rate: float, ground_z: float) -> np.ndarray:
@@ -181,10 +183,10 @@ class Gait:
                 s.t0 = max(s.t0, t)
             if t <= s.t0 and i in feet:
                 s.start = feet[i].copy()
-        self._land(t, contact)
+        self._land(t, contact, feet)
         support = [i for i in feet if i not in self.swings and contact.get(i, False)]
         settled = [i for i in support if t - self._landed.get(i, -math.inf) >= unload_time]   # loaded again
-        ground = float(np.mean([feet[i][2] for i in support])) if support else -0.61
+        ground = self.ground(feet, support)
         self.duty = {i: duty_time(feet[i][:2], self.centres[i - 1][:2], foot_velocity(feet[i], velocity, yaw_rate),
                                   self.p.cwv_radius) for i in support}
         if moving and settled:
@@ -213,12 +215,22 @@ class Gait:
         if self.swings.pop(leg, None) is not None:
             self._landed[leg] = t
 
-    def _land(self, t: float, contact: dict[int, bool]) -> None:
-        """A swinging foot that touches after lifting off has landed."""
+    def ground(self, feet: dict[int, np.ndarray], support: list[int]) -> float:
+        """Expected ground height (body frame) where a foot will land: the mean height at which the
+        supporting feet touched down. On soft soil they have sunk since, the surface has not: aimed
+        at their present depth a foot would meet the surface while still moving."""
+        if not support:
+            return -0.61
+        return float(np.mean([max(feet[i][2], self._touched.get(i, -math.inf)) for i in support]))
+
+    def _land(self, t: float, contact: dict[int, bool], feet: dict[int, np.ndarray]) -> None:
+        """A swinging foot that touches after lifting off has landed (at its present height)."""
         for i, s in list(self.swings.items()):
             if contact.get(i, False) and (t - s.t0) >= LIFT * self.p.swing_time:
                 del self.swings[i]
                 self._landed[i] = t
+                if i in feet:
+                    self._touched[i] = float(feet[i][2])
 
     def _candidates(self, support: list[int], can_lift: Callable[[list[int]], bool]) -> list[tuple[int, ...]]:
         """The step group to start now (at most one), or none.

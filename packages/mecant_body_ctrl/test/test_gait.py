@@ -101,6 +101,26 @@ def test_a_lifted_leg_is_unloaded_over_the_ramp_and_the_forces_keep_the_weight()
     assert set(out.swing) == {3, 6}
 
 
+@pytest.mark.parametrize('carried', [0.0, 900.0])
+def test_a_landed_leg_is_loaded_from_the_force_it_already_carries(carried):
+    """4.4's loading ramp starts where the touch-down left the foot: a foot whose normal force
+    were taken off again while its tangential force lags would slip."""
+    c = BodyController(P)
+    t = 0.0
+    c.step(t, legs_at(CENTRES, t), 0.0, 0.0, np.zeros(3), Operator())
+    while t < 1.0:                                   # leg 3 off the ground for longer than a ramp
+        t += 0.033
+        legs = legs_at(CENTRES, t)
+        legs[3].contact = False
+        c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    t += 0.033
+    legs = legs_at(CENTRES, t)
+    legs[3].force = np.array([0.0, 0.0, carried])
+    out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    assert out.forces[3][2] == pytest.approx(carried, abs=1.0)
+    assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
+
+
 def test_tetrapod_steps_in_its_three_pairs():
     g = gait('tetrapod')
     feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}

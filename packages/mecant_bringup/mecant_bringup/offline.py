@@ -15,11 +15,11 @@ from typing import Callable
 import numpy as np
 
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
-from mecant_leg_ctrl.leg import Command
+from mecant_leg_ctrl.leg import MODE_POSITION, Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
 
-__all__ = ['OfflineMachine']
+__all__ = ['OfflineMachine', 'swing_transfer']
 
 
 class OfflineMachine:
@@ -67,3 +67,44 @@ class OfflineMachine:
 
     def close(self):
         self.sim.close()
+
+
+def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: float = 0.72,
+                   window: tuple[float, float] = (0.1, 0.4)) -> dict:
+    """A swing's transfer: ``leg`` lifted (``body/lift_legs``), its foot then moved ``distance``
+    [m] along the body's x axis in ``duration`` [s] (a smooth step), the others supporting.
+
+    Forward walking turns MECANT I's legs about their rotary axes, whose leg
+    inertia on the oil of the motor and its hoses is a ~1 Hz mode: the
+    experiment behind the position-mode servo (docs/WALKING.md). Returns the
+    foot's largest speed over the ground (``residual_speed``, m/s) and its
+    largest distance from the goal (``error``, m) in ``window`` after the
+    transfer, when the gait sets the foot down, and the recorded ``t`` [s from
+    the transfer's start], ``x`` (foot from its start, body frame), ``x_world``.
+    """
+    m = OfflineMachine(p, 'flat')
+    rec = []
+    try:
+        m.run(2.0)
+        m.body.lift_legs([leg], {i: s.foot_position for i, s in enumerate(m.legs.status, start=1)})
+        m.run(2.0)
+        start = m.legs.status[leg - 1].foot_position.copy()
+        t0 = m.sim.t + 0.1
+        body_command = m.command
+
+        def command(t, i):
+            if i != leg:
+                return body_command(t, i)
+            s = min(1.0, max(0.0, (t - t0) / duration))
+            return Command(t, leg, MODE_POSITION, np.zeros(3), start + [distance * s * s * (3 - 2 * s), 0.0, 0.0])
+
+        m.command = command
+        m.run(duration + window[1] + 0.3, lambda t: rec.append(
+            (t - t0, m.legs.status[leg - 1].foot_position[0] - start[0], m.sim.truth().foot_position[leg - 1][0])))
+    finally:
+        m.close()
+    t, x, xw = (np.array(c) for c in zip(*rec))
+    after = (t >= duration + window[0]) & (t <= duration + window[1])
+    speed = np.gradient(xw, t)
+    return {'t': t, 'x': x, 'x_world': xw, 'residual_speed': float(np.max(np.abs(speed[after]))),
+            'error': float(np.max(np.abs(x[after] - distance)))}

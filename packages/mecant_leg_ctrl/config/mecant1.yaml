@@ -112,8 +112,8 @@
       swing_damping: [0.0, 0.0, 10.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.
       swing_gain: [40.0, 100.0, 4.0]       # [V/m, V/m, V/rad] position mode (swing, placement, the baseline). est.: the rotary
                                            # soft (its feedforward moves it): a leg on the rotary's oil spring rings at ~1 Hz
-      swing_feedforward: [0.0, 0.0, 3.5]   # [V/(m/s), V/(m/s), V/(rad/s)] position mode: voltage per reference speed, about the
-                                           # inverse of the unloaded speed (rotary 1.64 rad/s at 5 V)
+      position_feedforward: [0.0, 0.0, 3.5]   # [V/(m/s), V/(m/s), V/(rad/s)] position loops (position mode, decomposed): voltage per
+                                           # reference speed, about the inverse of the unloaded speed (rotary 1.64 rad/s at 5 V)
       swing_pressure_feedback: [0.0, 0.0, 0.015]  # [V/N, V/N, V/(N m)] position mode: transient pressure feedback (actuator force
                                            # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
                                            # halves the rotary's residual speed 0.1-0.4 s after a transfer (0.24 -> 0.11 m/s)

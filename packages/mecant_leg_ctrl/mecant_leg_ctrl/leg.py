@@ -101,7 +101,7 @@ class LegController:
         self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
         self.kv = np.asarray(p['leg_control.position_damping'], float)
         self.kv_swing = np.asarray(p['leg_control.swing_damping'], float)
-        self.kf_swing = np.asarray(p['leg_control.swing_feedforward'], float)
+        self.kff = np.asarray(p['leg_control.position_feedforward'], float)
         self.kp_swing = np.asarray(p['leg_control.swing_pressure_feedback'], float)
         self.tp_swing = p['leg_control.swing_pressure_time']
         self._slow_force: np.ndarray | None = None   # low-passed actuator force of the pressure feedback
@@ -246,7 +246,7 @@ class LegController:
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
         if self.mode == MODE_POSITION:
-            u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kf_swing)
+            u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
             return self._out(u - self.kp_swing * self._force_change(est), status)
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
@@ -254,7 +254,7 @@ class LegController:
         u = self.controller.update(ref, est, joints, self.nominal, self.dt)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
-            pos = self._position_loop(joints, goal, self.kx, self.kv, reading.velocity)
+            pos = self._position_loop(joints, goal, self.kx, self.kv, reading.velocity, self.kff)
             u = np.array([pos[0], u[1], pos[2]])
         return self._out(u, status)
 

@@ -143,3 +143,32 @@ def test_end_of_stroke_near_is_reported(leg):
 def test_unknown_leg_id_is_refused():
     with pytest.raises(ValueError, match='leg_id'):
         L.LegController(P, 7)
+
+
+def test_position_mode_feeds_the_reference_speed_forward(leg):
+    q = np.array([0.15, 0.1, np.pi / 2])
+    step = -0.005                                             # [rad] within one rate-limited step
+    goal = leg.hip + K.forward(q + np.array([0.0, 0.0, step]))
+    cmd = L.Command(0.0, 1, L.MODE_POSITION, position=goal)
+    u, _ = leg.step(0.0, reading(0.0, joints=q, force=(0.0, 0.0, 0.0)), cmd)
+    gain, damping = P['leg_control.swing_gain'][2], P['leg_control.swing_damping'][2]
+    ff = P['leg_control.position_feedforward'][2]
+    # at rest, the reference a step ahead: P on the step, damping and feedforward on its rate
+    assert u[2] == pytest.approx(gain * step + (damping + ff) * step / DT, rel=1e-3)
+    assert abs((damping + ff) * step / DT) > 10 * abs(gain * step)      # the feedforward moves the leg
+
+
+def test_position_mode_pressure_feedback_answers_force_changes_not_steady_loads(leg):
+    """The transient pressure feedback damps a leg on its oil; a steady load leaves no offset."""
+    q = np.array([0.15, 0.1, np.pi / 2])
+    goal = leg.hip + K.forward(q)
+    k = P['leg_control.swing_pressure_feedback'][2]
+    assert k > 0
+    u = None
+    for n in range(100):                                      # 4 s holding a steady 50 N m
+        u, _ = leg.step(n * DT, reading(n * DT, joints=q, force=(0.0, 0.0, 50.0)),
+                        L.Command(n * DT, 1, L.MODE_POSITION, position=goal))
+    assert abs(u[2]) < 0.05 * k * 50.0
+    t = 100 * DT                                              # the torque jumps by 100 N m
+    u, _ = leg.step(t, reading(t, joints=q, force=(0.0, 0.0, 150.0)), L.Command(t, 1, L.MODE_POSITION, position=goal))
+    assert u[2] == pytest.approx(-k * 100.0 * (1.0 - DT / P['leg_control.swing_pressure_time']), rel=0.1)

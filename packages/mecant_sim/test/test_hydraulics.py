@@ -112,3 +112,18 @@ def test_vectorised_actuators_are_independent_and_identical_to_singles():
             m.step(0.001, [u], [x], [0.0])
     # the supply is shared, so compare with a tolerance on pressures
     assert many.state.x == pytest.approx([m.state.x[0] for m in singles], abs=1e-4)
+
+
+def test_hose_compliance_is_per_axis_and_slows_the_pressure_rise():
+    """dV_hose (Eq. 65-68) per chamber and axis: the rotary motor's own (docs/HYDRAULICS.md)."""
+    from mecant_sim.hydraulics import chamber_rates
+    a = ActuatorParams.from_params(P, axes=(0, 1, 2))
+    assert a.hose_c.tolist() == P['hydraulics.hose_compliance']
+    stiff = chamber_rates(a, 2, 1.0, a.supply / 2, a.supply / 2, a.supply)[0]
+    soft = chamber_rates(a.with_(hose_c=np.full(3, P['hydraulics.hose_compliance'][1])), 2, 1.0,
+                         a.supply / 2, a.supply / 2, a.supply)[0]
+    volume = P['hydraulics.hose_volume'] / P['hydraulics.bulk_modulus']
+    x = 0.5 * (a.lo[2] + a.hi[2])
+    chamber = volume + a.area_a[2] * (x - a.lo[2]) / P['hydraulics.bulk_modulus']
+    assert stiff / soft == pytest.approx((chamber + P['hydraulics.hose_compliance'][1])
+                                         / (chamber + P['hydraulics.hose_compliance'][2]), rel=1e-6)
