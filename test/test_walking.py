@@ -5,7 +5,7 @@ import pytest
 from mecant_body_ctrl.controller import Operator
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
-from mecant_bringup.offline import OfflineMachine, swing_transfer
+from mecant_bringup.offline import OLD_SWING, OfflineMachine, swing_transfer
 from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
@@ -55,13 +55,6 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
         # (docs/WALKING.md), so the test checks the roll with room for that spread.
         assert s['rms_roll'] <= 0.65 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
         assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
-
-
-#: The position-mode servo before issue 7's touch-down work: P + damping on the rotary, no feedforward
-#: nor pressure feedback, the cylinders' lumped hose compliance on the rotary motor too.
-OLD_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
-             'leg_control.position_feedforward': [0.0, 0.0, 0.0],
-             'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 
 
 @pytest.mark.parametrize('leg', [3, 5])

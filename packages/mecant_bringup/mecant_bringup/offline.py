@@ -19,7 +19,14 @@ from mecant_leg_ctrl.leg import MODE_POSITION, Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
 
-__all__ = ['OfflineMachine', 'swing_transfer']
+__all__ = ['OfflineMachine', 'swing_transfer', 'OLD_SWING']
+
+#: The position servo before issue 7's touch-down work, the baseline of :func:`swing_transfer`: P and
+#: rate damping on the rotary, no speed feedforward nor pressure feedback, and the cylinders' lumped
+#: hose compliance on the rotary motor too.
+OLD_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
+             'leg_control.position_feedforward': [0.0, 0.0, 0.0],
+             'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 
 
 class OfflineMachine:

@@ -106,7 +106,10 @@
       ff_viscous: [1700.0, 1700.0, 42.0]        # [N/(m/s), N/(m/s), N m/(rad/s)]
       ff_speed_threshold: 0.02     # [m/s] (rotary: rad/s) speeds below are "at rest" (static case)
       speed_filter: 0.5            # weight of the new sample in the exponential speed filter (5.4.2)
-      contact_force: 800.0         # [N] vertical actuator force that means ground contact. est. (Fig. 51: ~1000 N)
+      contact_force: 600.0         # [N] vertical actuator force that means ground contact (off below half). est.: Fig. 51
+                                   # suggests ~1000 N; 600 sees a foot landing on soft soil, where the force rises slowly,
+                                   # sooner (max F_t/F_n 0.40 -> 0.32 over three walk_soft seeds); a leg 0.2 s or more in the
+                                   # air reads at most 213 N
       position_gain: [20.0, 100.0, 4.0]    # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
       position_damping: [200.0, 0.0, 10.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.: rotary 60 limit-cycles its ~1 Hz oil mode
       swing_damping: [0.0, 0.0, 10.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.
