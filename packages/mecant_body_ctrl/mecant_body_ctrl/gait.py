@@ -31,7 +31,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'KINDS', 'NEIGHBOURS', 'GROUPS']
+__all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'smooth', 'KINDS', 'NEIGHBOURS', 'GROUPS']
 
 KINDS = ('free', 'tripod', 'tetrapod', 'wave')
 #: Step groups of the periodic gaits, in order.
@@ -111,21 +111,22 @@ class Swing:
         top = max(self.start[2], self.goal[2]) + (p.step_height if self.height is None else self.height)
         out = self.start.copy()
         lifted = self.start[:2] + self.ground_velocity * min(max(elapsed, 0.0), SHIFT[0] * p.swing_time)
-        out[:2] = lifted + _smooth((s - SHIFT[0]) / (SHIFT[1] - SHIFT[0])) * (self.goal[:2] - lifted)
+        out[:2] = lifted + smooth((s - SHIFT[0]) / (SHIFT[1] - SHIFT[0])) * (self.goal[:2] - lifted)
         if s > SHIFT[1]:
             out[:2] += self.ground_velocity * (elapsed - SHIFT[1] * p.swing_time)
         if s < LIFT:
-            out[2] = self.start[2] + (top - self.start[2]) * _smooth(s / LIFT)
+            out[2] = self.start[2] + (top - self.start[2]) * smooth(s / LIFT)
         elif s < TRANSFER:
             out[2] = top
         elif s < 1.0:
-            out[2] = top + (self.goal[2] - top) * _smooth((s - TRANSFER) / (1.0 - TRANSFER))
+            out[2] = top + (self.goal[2] - top) * smooth((s - TRANSFER) / (1.0 - TRANSFER))
         else:                                   # not on the ground yet: keep going down
             out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (elapsed - p.swing_time))
         return out
 
 
-def _smooth(x: float) -> float:
+def smooth(x: float) -> float:
+    """Smooth step 0 -> 1 over x in [0, 1] (3x^2 - 2x^3), clamped outside."""
     x = min(1.0, max(0.0, x))
     return x * x * (3.0 - 2.0 * x)
 

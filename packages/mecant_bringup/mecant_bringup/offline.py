@@ -15,6 +15,7 @@ from typing import Callable
 import numpy as np
 
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
+from mecant_body_ctrl.gait import smooth
 from mecant_leg_ctrl.leg import MODE_POSITION, Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
@@ -102,8 +103,8 @@ def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: floa
         def command(t, i):
             if i != leg:
                 return body_command(t, i)
-            s = min(1.0, max(0.0, (t - t0) / duration))
-            return Command(t, leg, MODE_POSITION, np.zeros(3), start + [distance * s * s * (3 - 2 * s), 0.0, 0.0])
+            return Command(t, leg, MODE_POSITION, np.zeros(3),
+                           start + [distance * smooth((t - t0) / duration), 0.0, 0.0])
 
         m.command = command
         m.run(duration + window[1] + 0.3, lambda t: rec.append(

@@ -119,7 +119,7 @@
                                            # reference speed, about the inverse of the unloaded speed (rotary 1.64 rad/s at 5 V)
       swing_pressure_feedback: [0.0, 0.0, 0.015]  # [V/N, V/N, V/(N m)] position mode: transient pressure feedback (actuator force
                                            # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
-                                           # halves the rotary's residual speed 0.1-0.4 s after a transfer (0.24 -> 0.11 m/s)
+                                           # in a gain scan it about halved the foot's speed 0.1-0.4 s after a transfer
       swing_pressure_time: 1.0             # [s] low-pass of that feedback
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
                                            # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
