@@ -76,6 +76,16 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     return wall
 
 
+def _number(v):
+    """YAML 1.1 reads ``2e-3`` (no dot) as a string; a number is meant."""
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    return v
+
+
 def parse_overrides(items: list[str]) -> dict[str, object]:
     """``NAME=VALUE`` strings -> {NAME: value}, checked against the parameter schema."""
     out = {}
@@ -86,11 +96,11 @@ def parse_overrides(items: list[str]) -> dict[str, object]:
         if name not in P.SCHEMA:
             raise ValueError(f'--set {item!r}: unknown parameter {name!r}')
         value = yaml.safe_load(text)
-        if isinstance(value, int) and P.SCHEMA[name].kind is float:
-            value = float(value)
-        if isinstance(value, list):
-            value = [float(v) if isinstance(v, int) else v for v in value]
-        out[name] = value
+        value = [_number(v) for v in value] if isinstance(value, list) else _number(value)
+        try:
+            out[name] = P.check_value(name, P.SCHEMA[name], value)
+        except P.ParameterError as exc:
+            raise ValueError(f'--set {item!r}: {exc}') from exc
     return out
 
 

@@ -39,10 +39,12 @@ GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'tetrapod': [(3, 6), (1, 4), (2, 5)]
           'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
 #: Legs whose feet are next to each other (front-back along a side, left-right across).
 NEIGHBOURS = {1: (2, 3), 2: (1, 4), 3: (1, 4, 5), 4: (2, 3, 6), 5: (3, 6), 6: (4, 5)}
-LIFT, TRANSFER = 0.25, 0.75     # phase fractions where lifting ends and placing starts
+LIFT, TRANSFER = 0.25, 0.7      # phase fractions where lifting ends and placing starts
 SHIFT = (0.1, 0.7)              # phase fractions of the horizontal transfer
 HOVER = 0.04                    # [m] placing ends this far above the expected ground; the search
                                 # (at search_speed) makes the touch-down
+ARRIVED = 0.03                  # [m] the search starts when the foot is this close to the end of placing,
+SETTLE = 0.25                   # ... or this fraction of the swing after it at the latest
 
 
 @dataclass
@@ -96,6 +98,7 @@ class Swing:
     goal: np.ndarray
     height: float | None = None     # clearance over the higher end; None: the gait's step_height
     ground_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))   # of the ground, body frame
+    search_from: float | None = None   # [s] when the downward search started (the foot had come down)
 
     def target(self, t: float, p: GaitParams) -> np.ndarray:
         """Lift - transfer - place (each part smooth), then search downwards.
@@ -120,9 +123,25 @@ class Swing:
             out[2] = top
         elif s < 1.0:
             out[2] = top + (self.goal[2] - top) * smooth((s - TRANSFER) / (1.0 - TRANSFER))
-        else:                                   # not on the ground yet: keep going down
-            out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (elapsed - p.swing_time))
+        elif self.search_from is not None:      # not on the ground yet: keep going down
+            out[2] = self.goal[2] - min(p.search_depth, p.search_speed * (t - self.search_from))
+        else:                                   # wait above the expected ground for the foot
+            out[2] = self.goal[2]
         return out
+
+    def follow(self, t: float, foot, p: GaitParams) -> None:
+        """Start the search once the foot (``foot``, body frame) has come down to the end of
+        placing, or ``SETTLE`` of the swing after it.
+
+        The leg's position loop rate-limits its reference, so a foot placed in
+        ``1 - TRANSFER`` of the swing lags it by several centimetres; a search
+        that ran on the clock from there let the reference run down at the
+        search speed while the foot caught up at the leg's full speed, and
+        feet met the ground at 0.3-0.4 m/s instead of ``search_speed``.
+        """
+        if self.search_from is None and t - self.t0 >= p.swing_time and (
+                foot[2] <= self.goal[2] + ARRIVED or t - self.t0 >= (1.0 + SETTLE) * p.swing_time):
+            self.search_from = t
 
 
 def smooth(x: float) -> float:
@@ -185,6 +204,9 @@ class Gait:
             if t <= s.t0 and i in feet:
                 s.start = feet[i].copy()
         self._land(t, contact, feet)
+        for i, s in self.swings.items():
+            if i in feet:
+                s.follow(t, feet[i], self.p)
         support = [i for i in feet if i not in self.swings and contact.get(i, False)]
         settled = [i for i in support if t - self._landed.get(i, -math.inf) >= unload_time]   # loaded again
         ground = self.ground(feet, support)

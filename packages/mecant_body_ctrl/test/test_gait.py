@@ -64,8 +64,21 @@ def test_swing_lifts_transfers_places_and_then_searches_down():
     assert top[2] == pytest.approx(-0.61 + p.step_height)
     assert s.target(0.0, p)[:2] == pytest.approx([0.0, 1.2])
     assert s.target(p.swing_time, p) == pytest.approx([0.14, 1.2, -0.61])
-    later = s.target(p.swing_time + 1.0, p)
+    lagging = np.array([0.14, 1.2, -0.61 + 2 * G.ARRIVED])      # the leg's rate-limited loop lags placing
+    s.follow(p.swing_time, lagging, p)
+    assert s.target(p.swing_time + 0.1, p)[2] == pytest.approx(-0.61)   # waits for the foot above the ground
+    s.follow(p.swing_time + 0.1, s.target(p.swing_time + 0.1, p), p)    # ... which has come down
+    later = s.target(p.swing_time + 1.1, p)
     assert later[2] == pytest.approx(-0.61 - min(p.search_depth, p.search_speed))   # the horse feels for the ground
+
+
+def test_a_foot_that_never_comes_down_starts_its_search_all_the_same():
+    p = G.GaitParams.from_params(P)
+    s = G.Swing(0.0, np.array([0.0, 1.2, -0.61]), np.array([0.14, 1.2, -0.61]))
+    stuck = np.array([0.14, 1.2, -0.3])
+    for t in np.arange(p.swing_time, (1.0 + G.SETTLE) * p.swing_time + 0.05, 0.04):
+        s.follow(t, stuck, p)
+    assert s.search_from == pytest.approx((1.0 + G.SETTLE) * p.swing_time, abs=0.05)
 
 
 def legs_at(centres, t=0.0):

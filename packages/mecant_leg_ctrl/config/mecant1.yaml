@@ -111,7 +111,7 @@
                                    # sooner (max F_t/F_n 0.40 -> 0.32 over three walk_soft seeds); a leg 0.2 s or more in the
                                    # air reads at most 213 N
       position_gain: [20.0, 100.0, 4.0]    # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
-      position_damping: [200.0, 0.0, 10.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.: rotary 60 limit-cycles its ~1 Hz oil mode
+      position_damping: [100.0, 0.0, 10.0] # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.: rotary 60 limit-cycles its ~1 Hz oil mode; radial 200 chattered its valve with the friction guard (max F_t/F_n 0.61 against 0.49)
       swing_damping: [0.0, 0.0, 10.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.
       swing_gain: [40.0, 100.0, 4.0]       # [V/m, V/m, V/rad] position mode (swing, placement, the baseline). est.: the rotary
                                            # soft (its feedforward moves it): a leg on the rotary's oil spring rings at ~1 Hz
@@ -121,6 +121,12 @@
                                            # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
                                            # in a gain scan it about halved the foot's speed 0.1-0.4 s after a transfer
       swing_pressure_time: 1.0             # [s] low-pass of that feedback
+      friction_guard_ratio: 0.05           # [-] decomposed (6.2): the horizontal/normal foot force its radial and rotary loops
+                                           # hold at most; the excess (and the thrust a changing normal force no longer holds)
+                                           # is fed back (LegController._friction_guard). est.: 0.25 -> 0.05 took the offline
+                                           # walk_flat max F_t/F_n from 0.62 to 0.30 (four seeds)
+      friction_guard_gain: [2.0e-3, 0.0, 0.02]  # [V/N, V/N, V/(N m)] voltage per actuator force of that error. est.: 5e-3 on
+                                           # the radial rang (+-300 N lateral) after touch-downs on the graph's delays
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
                                            # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
     body_control:
@@ -185,7 +191,8 @@
       swing_time: 1.2              # [s] lift + transfer + place. est.: the transfer (60 % of it) turns a leg ~0.45 rad; the
                                    #     rotary axis (~1 Hz on its oil) settles before touch-down only if it takes 0.7 s
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
-      search_speed: 0.15           # [m/s] a foot that has not found the ground keeps going down this fast
+      search_speed: 0.25           # [m/s] a foot that has not found the ground keeps going down this fast (from where
+                                   # placing left it: gait.Swing.follow). est.: 0.15 took the flat speed under 0.1 m/s
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
       duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
                                    #     below the duty time a step leaves ((1 + placement) r / v = 5.3 s at 0.1 m/s)

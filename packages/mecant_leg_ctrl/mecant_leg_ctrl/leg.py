@@ -104,6 +104,8 @@ class LegController:
         self.kff = np.asarray(p['leg_control.position_feedforward'], float)
         self.kp_swing = np.asarray(p['leg_control.swing_pressure_feedback'], float)
         self.tp_swing = p['leg_control.swing_pressure_time']
+        self.guard_ratio = p['leg_control.friction_guard_ratio']
+        self.guard_gain = np.asarray(p['leg_control.friction_guard_gain'], float)
         self._slow_force: np.ndarray | None = None   # low-passed actuator force of the pressure feedback
         self.speed = np.asarray(p['leg_control.position_speed'], float)
         self.p = p
@@ -191,6 +193,26 @@ class LegController:
         self._slow_force += min(1.0, self.dt / self.tp_swing) * (est - self._slow_force)
         return est - self._slow_force
 
+    def _friction_guard(self, joints, foot_force, normal) -> np.ndarray:
+        """Decomposed mode (6.2): the actuator-force error of the horizontal actuators against the
+        foot force they should hold: the present thrust, inside ``friction_guard_ratio`` times
+        the commanded normal force, with that normal force.
+
+        The body cannot scale thrusts it does not command (its feasibility
+        check, 4.3, leaves friction out in this mode), and a position loop
+        keeps the actuator force it has built: as the vertical force of a leg
+        being unloaded goes, the radial force that balanced it stays and
+        pushes the foot sideways, and a leg being loaded carries the thrust
+        its place built before its normal force has come: the foot slips.
+        The error (J^T, Eq. 12-16) is fed back on the radial and rotary
+        actuators, which then shed what the changing normal force no longer holds.
+        """
+        want = np.array([foot_force[0], foot_force[1], max(float(normal), 0.0)])
+        tangential, allowed = math.hypot(want[0], want[1]), self.guard_ratio * want[2]
+        if tangential > allowed:
+            want[:2] *= allowed / tangential
+        return K.actuator_forces(joints, want - foot_force, self.geo)
+
     def _enter(self, mode: int, joints):
         if mode == self.mode:
             return
@@ -255,7 +277,8 @@ class LegController:
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
             pos = self._position_loop(joints, goal, self.kx, self.kv, reading.velocity, self.kff)
-            u = np.array([pos[0], u[1], pos[2]])
+            u = np.array([pos[0], u[1], pos[2]]) + self.guard_gain * self._friction_guard(
+                joints, status.foot_force, command.force[2])
         return self._out(u, status)
 
     def _report(self, status: Status, joints, est):

@@ -134,6 +134,10 @@ SCHEMA: dict[str, Spec] = {
                                               3, 0.0, 1.0),
     'leg_control.swing_pressure_time': _f('time constant of the low-pass that the pressure feedback subtracts [s]',
                                           0.05, 100.0),
+    'leg_control.friction_guard_ratio': _f('decomposed mode: horizontal/normal foot force above which the horizontal '
+                                           'position loops shed thrust [-]', 0.0, 2.0),
+    'leg_control.friction_guard_gain': _l('decomposed mode: voltage per actuator force beyond that ratio '
+                                          '[V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),

@@ -172,3 +172,30 @@ def test_position_mode_pressure_feedback_answers_force_changes_not_steady_loads(
     t = 100 * DT                                              # the torque jumps by 100 N m
     u, _ = leg.step(t, reading(t, joints=q, force=(0.0, 0.0, 150.0)), L.Command(t, 1, L.MODE_POSITION, position=goal))
     assert u[2] == pytest.approx(-k * 100.0 * (1.0 - DT / P['leg_control.swing_pressure_time']), rel=0.1)
+
+
+def test_decomposed_mode_sheds_thrust_beyond_the_friction_guard():
+    """A decomposed leg's position loops keep the thrust they built; beyond ``friction_guard_ratio``
+    of the normal force the radial and rotary valves work against it, inside it they leave it."""
+    q = np.array([0.15, 0.1, np.pi / 2])
+    ratio = P['leg_control.friction_guard_ratio']
+
+    def voltages(foot_force, normal):
+        leg = L.LegController(P, 1)
+        goal = leg.hip + K.forward(q)                         # the place is where the pistons are
+        tau = K.actuator_forces(q, foot_force)
+        u, st = leg.step(0.0, reading(0.0, joints=q, force=tau),
+                         L.Command(0.0, 1, L.MODE_DECOMPOSED, np.array([0.0, 0.0, normal]), goal))
+        assert st.fault == L.FAULT_NONE and st.foot_force == pytest.approx(foot_force, abs=1e-6)
+        return u
+
+    inside = np.array([0.35 * ratio * 2000.0, -0.35 * ratio * 2000.0, 2000.0])
+    assert voltages(inside, 2000.0)[[0, 2]] == pytest.approx([0.0, 0.0], abs=1e-9)
+    beyond = np.array([0.3 * 2000.0, -0.2 * 2000.0, 2000.0])
+    allowed = ratio * 2000.0 / np.hypot(*beyond[:2])
+    excess = K.actuator_forces(q, np.r_[beyond[:2] * (1.0 - allowed), 0.0])
+    u = voltages(beyond, 2000.0)
+    for k in (0, 2):
+        assert np.sign(u[k]) == -np.sign(excess[k]) and abs(u[k]) > 0.1
+    # the normal force being taken off (unloading): the same thrust is now beyond the guard
+    assert np.all(np.abs(voltages(inside, 200.0)[[0, 2]]) > 1e-3)
