@@ -39,11 +39,11 @@ GROUPS = {'tripod': [(1, 4, 5), (2, 3, 6)], 'tetrapod': [(3, 6), (1, 4), (2, 5)]
           'wave': [(5,), (3,), (1,), (6,), (4,), (2,)]}
 #: Legs whose feet are next to each other (front-back along a side, left-right across).
 NEIGHBOURS = {1: (2, 3), 2: (1, 4), 3: (1, 4, 5), 4: (2, 3, 6), 5: (3, 6), 6: (4, 5)}
-LIFT, TRANSFER = 0.25, 0.7      # phase fractions where lifting ends and placing starts
+LIFT, TRANSFER = 0.25, 0.75     # phase fractions where lifting ends and placing starts
 SHIFT = (0.1, 0.7)              # phase fractions of the horizontal transfer
 HOVER = 0.04                    # [m] placing ends this far above the expected ground; the search
                                 # (at search_speed) makes the touch-down
-ARRIVED = 0.03                  # [m] the search starts when the foot is this close to the end of placing,
+ARRIVED = 0.05                  # [m] the search starts when the foot is this close to the end of placing,
 SETTLE = 0.25                   # ... or this fraction of the swing after it at the latest
 
 

@@ -192,7 +192,8 @@
                                    #     rotary axis (~1 Hz on its oil) settles before touch-down only if it takes 0.7 s
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
       search_speed: 0.25           # [m/s] a foot that has not found the ground keeps going down this fast (from where
-                                   # placing left it: gait.Swing.follow). est.: 0.15 took the flat speed under 0.1 m/s
+                                   # placing left it: gait.Swing.follow). est.: at 0.15 offline walk_flat went 0.088-0.098
+                                   # m/s against 0.103 and its max F_t/F_n 0.22 against 0.16 (four seeds)
       search_depth: 0.30           # [m] ... at most this far below the expected ground (walk_hole: 0.15 m hole)
       duty_horizon: 1.5            # [s] free gait: a support leg this close (in time) to its CWV boundary steps;
                                    #     below the duty time a step leaves ((1 + placement) r / v = 5.3 s at 0.1 m/s)
