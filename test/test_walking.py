@@ -10,8 +10,9 @@ from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
 
-def walk(scheme: str, seconds: float, scenario='flat', speed=0.1):
-    p = params.load(overrides={'body_control.leg_mode': scheme})
+def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None, forces=None):
+    """Walk offline; ``forces`` (a list) collects (t, true foot forces) when given."""
+    p = params.load(overrides={'body_control.leg_mode': scheme, **(overrides or {})})
     m = OfflineMachine(p, scenario)
     m.body.set_mode('walk')
     m.operator = Operator(velocity=np.array([speed, 0.0, 0.0]), deadman=True)
@@ -21,6 +22,8 @@ def walk(scheme: str, seconds: float, scenario='flat', speed=0.1):
         tr = m.sim.truth()
         rec.append((tr.position[0], tr.altitude, tr.roll, tr.pitch))
         steps.update(m.body.gait.swings)
+        if forces is not None:
+            forces.append((t, tr.foot_force.copy()))
     try:
         m.run(seconds, each)
     finally:
@@ -35,6 +38,20 @@ def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(
     assert steps == set(range(1, 7))                         # every leg stepped
     assert r[:, 1].min() > params.load()['machine.belly_altitude'] + 0.05
     assert np.degrees(np.abs(r[:, 2:]).max()) < 5.0
+
+
+def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
+    """Decomposed (6.2): position loops keep the thrust they built while a leg's normal force
+    comes and goes; with the friction guard the supporting feet stay below the issue's 0.4."""
+    ratios = {}
+    for name, gain in (('guard', None), ('none', [0.0, 0.0, 0.0])):
+        forces = []
+        walk('decomposed', 20.0, speed=0.13, forces=forces,
+             overrides=None if gain is None else {'leg_control.friction_guard_gain': gain})
+        t = np.array([r[0] for r in forces])
+        f = np.transpose(np.array([r[1] for r in forces]), (1, 0, 2))[:, t >= 2.0]
+        ratios[name] = A.slip_ratios(t[t >= 2.0], f)[0]
+    assert ratios['guard'] < 0.4 and ratios['guard'] < 0.7 * ratios['none'], ratios
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):

@@ -281,6 +281,17 @@ def _time_on_ground(t: np.ndarray, fn: np.ndarray) -> np.ndarray:
     return out
 
 
+def slip_ratios(t: np.ndarray, forces: np.ndarray) -> tuple[float, float]:
+    """Maximum |F_t| / F_n of the feet (``forces``: legs, n, 3 over times ``t``) carrying ``LOADED``
+    or more: of the supporting feet (on the ground for ``TOUCHDOWN`` or longer), and of all."""
+    fn = forces[:, :, 2]
+    ratio = np.linalg.norm(forces[:, :, :2], axis=2) / np.maximum(fn, 1.0)
+    loaded = fn >= LOADED
+    supporting = loaded & (_time_on_ground(t, fn) >= TOUCHDOWN)
+    return (float(np.max(ratio[supporting])) if supporting.any() else 0.0,
+            float(np.max(ratio[loaded])) if loaded.any() else 0.0)
+
+
 def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict[str, float]:
     """Issue 7's walking figures from the truth topics and leg states (after ``settle``).
 
@@ -315,12 +326,7 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
         f = np.stack([s.true[i][:n] for i in legs])[:, tt >= settle]          # (legs, n, 3)
         h = f[:, :, :2]
         out['interaction_force'] = float(np.mean(np.linalg.norm(h, axis=2).sum(0) - np.linalg.norm(h.sum(0), axis=1)))
-        fn = f[:, :, 2]
-        ratio = np.linalg.norm(h, axis=2) / np.maximum(fn, 1.0)
-        loaded = fn >= LOADED
-        supporting = loaded & (_time_on_ground(tt[tt >= settle], fn) >= TOUCHDOWN)
-        out['max_slip_ratio'] = float(np.max(ratio[supporting])) if supporting.any() else 0.0
-        out['touchdown_slip_ratio'] = float(np.max(ratio[loaded])) if loaded.any() else 0.0
+        out['max_slip_ratio'], out['touchdown_slip_ratio'] = slip_ratios(tt[tt >= settle], f)
     energy = 0.0
     for i in s.leg_joints:
         lt = s.leg_t[i]
