@@ -145,7 +145,7 @@ class BodyController:
         self._landing_force: dict[int, float] = {}         # leg -> vertical force it carried as it landed [N]
         self._support_before: set[int] | None = None
         self._supported_at: dict[int, float] = {}            # leg -> last time it was in the support
-        self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']))
+        self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']), self.hips)
         self._gait_targets: dict[int, np.ndarray] = {}
         self._held = False
         self._walk_scale = 1.0
@@ -165,7 +165,7 @@ class BodyController:
     def set_gait(self, kind: str) -> None:
         if kind not in G.KINDS:
             raise ValueError(f'unknown gait {kind!r}; expected one of {", ".join(G.KINDS)}')
-        self.gait = G.Gait(G.GaitParams(**{**self.gait.p.__dict__, 'kind': kind}), self.gait.centres)
+        self.gait = G.Gait(G.GaitParams(**{**self.gait.p.__dict__, 'kind': kind}), self.gait.centres, self.hips)
 
     def set_method(self, method: str, plane: str | None = None) -> None:
         if method not in METHODS:

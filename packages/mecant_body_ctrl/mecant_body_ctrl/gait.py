@@ -57,6 +57,7 @@ class GaitParams:
     search_depth: float       # [m] how far below the expected ground a foot searches
     duty_horizon: float       # [s] free gait: a leg with less duty time than this should step
     placement: float          # [-] landing point, fraction of the CWV radius ahead of its centre
+    transfer_turn_rate: float  # [rad/s] mean rotary speed of a transfer the leg can follow; longer swings are slower
 
     @classmethod
     def from_params(cls, p: dict) -> 'GaitParams':
@@ -99,6 +100,11 @@ class Swing:
     height: float | None = None     # clearance over the higher end; None: the gait's step_height
     ground_velocity: np.ndarray = field(default_factory=lambda: np.zeros(2))   # of the ground, body frame
     search_from: float | None = None   # [s] when the downward search started (the foot had come down)
+    duration: float = 0.0           # [s] lift + transfer + place; 0: the gait's swing_time
+
+    def time(self, p: GaitParams) -> float:
+        """This swing's lift + transfer + place time [s]."""
+        return self.duration or p.swing_time
 
     def target(self, t: float, p: GaitParams) -> np.ndarray:
         """Lift - transfer - place (each part smooth), then search downwards.
@@ -109,14 +115,14 @@ class Swing:
         lands) and from start to goal over ``SHIFT``, which overlaps lifting
         and placing so that the transfer stays within the leg's speed.
         """
-        elapsed = t - self.t0
-        s = elapsed / p.swing_time
+        elapsed, swing_time = t - self.t0, self.time(p)
+        s = elapsed / swing_time
         top = max(self.start[2], self.goal[2]) + (p.step_height if self.height is None else self.height)
         out = self.start.copy()
-        lifted = self.start[:2] + self.ground_velocity * min(max(elapsed, 0.0), SHIFT[0] * p.swing_time)
+        lifted = self.start[:2] + self.ground_velocity * min(max(elapsed, 0.0), SHIFT[0] * swing_time)
         out[:2] = lifted + smooth((s - SHIFT[0]) / (SHIFT[1] - SHIFT[0])) * (self.goal[:2] - lifted)
         if s > SHIFT[1]:
-            out[:2] += self.ground_velocity * (elapsed - SHIFT[1] * p.swing_time)
+            out[:2] += self.ground_velocity * (elapsed - SHIFT[1] * swing_time)
         if s < LIFT:
             out[2] = self.start[2] + (top - self.start[2]) * smooth(s / LIFT)
         elif s < TRANSFER:
@@ -139,8 +145,9 @@ class Swing:
         search speed while the foot caught up at the leg's full speed, and
         feet met the ground at 0.3-0.4 m/s instead of ``search_speed``.
         """
-        if self.search_from is None and t - self.t0 >= p.swing_time and (
-                foot[2] <= self.goal[2] + ARRIVED or t - self.t0 >= (1.0 + SETTLE) * p.swing_time):
+        swing_time = self.time(p)
+        if self.search_from is None and t - self.t0 >= swing_time and (
+                foot[2] <= self.goal[2] + ARRIVED or t - self.t0 >= (1.0 + SETTLE) * swing_time):
             self.search_from = t
 
 
@@ -153,11 +160,14 @@ def smooth(x: float) -> float:
 class Gait:
     """Step sequencing and swing trajectories for six legs."""
 
-    def __init__(self, params: GaitParams, centres: np.ndarray):
+    def __init__(self, params: GaitParams, centres: np.ndarray, hips: np.ndarray | None = None):
+        """``centres``: the CWV centres (nominal feet), ``hips``: the rotary axes (both (6, 3), body
+        frame); without ``hips`` every swing takes ``swing_time``."""
         if params.kind not in KINDS:
             raise ValueError(f'unknown gait {params.kind!r}; expected one of {", ".join(KINDS)}')
         self.p = params
         self.centres = np.asarray(centres, float).reshape(6, 3)
+        self.hips = None if hips is None else np.asarray(hips, float).reshape(6, 3)
         self.swings: dict[int, Swing] = {}
         self._landed: dict[int, float] = {}
         self._touched: dict[int, float] = {}     # leg -> foot height (body frame) when it last touched down
@@ -169,6 +179,17 @@ class Gait:
         self._landed.clear()
         self._touched.clear()
         self._group = 0
+
+    def swing_time(self, leg: int, start, goal) -> float:
+        """``swing_time``, or longer for a transfer that turns the leg faster on average than
+        ``transfer_turn_rate`` over ``SHIFT`` (from a standing start, a foot near its hip turns
+        0.8 rad: the rotary's rate-limited reference fell 0.2 m behind the transfer and
+        the foot swung past its goal and back as it landed)."""
+        if self.hips is None:
+            return self.p.swing_time
+        a, b = np.asarray(start)[:2] - self.hips[leg - 1, :2], np.asarray(goal)[:2] - self.hips[leg - 1, :2]
+        turn = abs(math.atan2(a[0] * b[1] - a[1] * b[0], float(a @ b)))
+        return max(self.p.swing_time, turn / self.p.transfer_turn_rate / (SHIFT[1] - SHIFT[0]))
 
     def goal(self, leg: int, velocity, yaw_rate: float, ground_z: float) -> np.ndarray:
         """Landing point: ``placement`` of the CWV radius ahead of its centre along the body's motion."""
@@ -217,7 +238,8 @@ class Gait:
                 for i in legs:
                     goal = self.goal(i, velocity, yaw_rate, ground)
                     self.swings[i] = Swing(t + unload_time, feet[i].copy(), goal,
-                                           ground_velocity=foot_velocity(goal, now_v, now_w))
+                                           ground_velocity=foot_velocity(goal, now_v, now_w),
+                                           duration=self.swing_time(i, feet[i], goal))
                 if self.p.kind != 'free':
                     self._group = (self._group + 1) % len(GROUPS[self.p.kind])
         return {i: s.target(t, self.p) for i, s in self.swings.items()}
@@ -226,11 +248,11 @@ class Gait:
         """The support cannot carry the body (4.3 "change the support set"): every foot in the
         air goes straight down where it is and searches for the ground."""
         for i, s in self.swings.items():
-            if t - s.t0 < TRANSFER * self.p.swing_time:       # not yet placing
+            if t - s.t0 < TRANSFER * s.time(self.p):       # not yet placing
                 here = s.target(t, self.p)
                 goal = np.array([here[0], here[1], min(ground_z, here[2])])
-                self.swings[i] = Swing(t - TRANSFER * self.p.swing_time, here, goal, height=0.0,
-                                       ground_velocity=s.ground_velocity)
+                self.swings[i] = Swing(t - TRANSFER * s.time(self.p), here, goal, height=0.0,
+                                       ground_velocity=s.ground_velocity, duration=s.duration)
 
     def cancel(self, t: float, leg: int) -> None:
         """A step that could not start (its leg could not be unloaded): the leg supports again
@@ -249,7 +271,7 @@ class Gait:
     def _land(self, t: float, contact: dict[int, bool], feet: dict[int, np.ndarray]) -> None:
         """A swinging foot that touches after lifting off has landed (at its present height)."""
         for i, s in list(self.swings.items()):
-            if contact.get(i, False) and (t - s.t0) >= LIFT * self.p.swing_time:
+            if contact.get(i, False) and (t - s.t0) >= LIFT * s.time(self.p):
                 del self.swings[i]
                 self._landed[i] = t
                 if i in feet:

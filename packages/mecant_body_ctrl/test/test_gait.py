@@ -218,3 +218,22 @@ def test_a_body_waiting_for_a_leg_that_cannot_step_moves_over_the_others():
     v = c._shift_over_support(legs, stuck=True)
     assert v[0] > 0.02 and np.linalg.norm(v) <= 0.05 + 1e-9  # forward, over the legs that stay
     assert np.all(c._shift_over_support(legs, stuck=False) == 0.0)
+
+
+def test_a_transfer_the_rotary_cannot_follow_gets_a_longer_swing():
+    p = G.GaitParams.from_params(P)
+    hips = np.asarray(P['machine.hip_positions']).reshape(6, 3)
+    g = G.Gait(p, CENTRES, hips)
+    h = hips[1]
+
+    def foot(angle):     # 1.2 m from leg 2's hip, ``angle`` from straight out
+        out = math.atan2(CENTRES[1, 1] - h[1], CENTRES[1, 0] - h[0]) + angle
+        return h + np.array([1.2 * math.cos(out), 1.2 * math.sin(out), -0.6])
+
+    assert g.swing_time(2, foot(-0.2), foot(0.2)) == pytest.approx(p.swing_time)     # a steady stride
+    long = g.swing_time(2, foot(-0.5), foot(0.5))                                    # from a standing start
+    assert long == pytest.approx(1.0 / p.transfer_turn_rate / (G.SHIFT[1] - G.SHIFT[0]))
+    s = G.Swing(0.0, foot(-0.5), foot(0.5), duration=long)
+    assert s.target(0.7 * long, p)[:2] == pytest.approx(foot(0.5)[:2])              # the transfer ends later
+    assert not np.allclose(s.target(0.7 * p.swing_time, p)[:2], foot(0.5)[:2])
+    assert G.Gait(p, CENTRES).swing_time(2, foot(-0.5), foot(0.5)) == p.swing_time   # no hips: no stretching

@@ -190,6 +190,9 @@
                                    #     (feet 0.715 m apart along a side: two radii must fit between them)
       swing_time: 1.2              # [s] lift + transfer + place. est.: the transfer (60 % of it) turns a leg ~0.45 rad; the
                                    #     rotary axis (~1 Hz on its oil) settles before touch-down only if it takes 0.7 s
+      transfer_turn_rate: 1.0      # [rad/s] a transfer that turns its leg faster than this on average (over the 60 % of
+                                   #     the swing it takes) makes the swing longer (gait.Gait.swing_time). est.: the
+                                   #     rotary reference rate limit; 0.8 stretched steady 0.6 m strides too (flat 0.094 m/s)
       step_height: 0.12            # [m] clearance above the higher of lift-off and landing
       search_speed: 0.25           # [m/s] a foot that has not found the ground keeps going down this fast (from where
                                    # placing left it: gait.Swing.follow). est.: at 0.15 offline walk_flat went 0.088-0.098

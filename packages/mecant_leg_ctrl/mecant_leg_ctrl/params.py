@@ -183,6 +183,8 @@ SCHEMA: dict[str, Spec] = {
     'gait.kind': Spec(str, 'gait: free (Halme et al. 1993, 6.1), tripod, tetrapod or wave', choices=('free', 'tripod', 'tetrapod', 'wave'),
                       read_only=False),
     'gait.cwv_radius': _f('horizontal radius of each foot\'s constrained working volume [m]', 0.02, 0.35),
+    'gait.transfer_turn_rate': _f('mean rotary speed of a transfer the leg can follow; longer ones take longer [rad/s]',
+                                  0.05, 10.0),
     'gait.swing_time': _f('lift + transfer + place time of a step [s]', 0.2, 5.0),
     'gait.step_height': _f('foot clearance over lift-off and landing heights [m]', 0.0, 0.4),
     'gait.search_speed': _f('downward speed of a foot searching for the ground [m/s]', 0.01, 1.0),
