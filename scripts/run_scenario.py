@@ -20,7 +20,6 @@ import sys
 import time
 
 import rclpy
-import yaml
 
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
@@ -76,34 +75,6 @@ def multi_process(run, args, bag: pathlib.Path) -> float:
     return wall
 
 
-def _number(v):
-    """YAML 1.1 reads ``2e-3`` (no dot) as a string; a number is meant."""
-    if isinstance(v, str):
-        try:
-            return float(v)
-        except ValueError:
-            return v
-    return v
-
-
-def parse_overrides(items: list[str]) -> dict[str, object]:
-    """``NAME=VALUE`` strings -> {NAME: value}, checked against the parameter schema."""
-    out = {}
-    for item in items:
-        name, sep, text = item.partition('=')
-        if not sep:
-            raise ValueError(f'--set {item!r}: expected NAME=VALUE')
-        if name not in P.SCHEMA:
-            raise ValueError(f'--set {item!r}: unknown parameter {name!r}')
-        value = yaml.safe_load(text)
-        value = [_number(v) for v in value] if isinstance(value, list) else _number(value)
-        try:
-            out[name] = P.check_value(name, P.SCHEMA[name], value)
-        except P.ParameterError as exc:
-            raise ValueError(f'--set {item!r}: {exc}') from exc
-    return out
-
-
 def now(node) -> float:
     return node.get_clock().now().nanoseconds * 1e-9
 
@@ -132,7 +103,7 @@ def main() -> int:
         print(f'run_scenario: {exc}', file=sys.stderr)
         return 2
     try:
-        args.set = parse_overrides(args.set)
+        args.set = P.parse_overrides(args.set)
     except ValueError as exc:
         print(f'run_scenario: {exc}', file=sys.stderr)
         return 2

@@ -51,3 +51,15 @@ def test_unreadable_file(tmp_path):
     (tmp_path / 'flat.yaml').write_text('mass: 3\n')
     with pytest.raises(P.ParameterError, match='ros__parameters'):
         P.load(tmp_path / 'flat.yaml')
+
+
+def test_command_line_overrides_are_numbers_checked_against_the_schema():
+    got = P.parse_overrides(['leg_control.friction_guard_gain=[2e-3, 0, 0.02]',
+                                  'body_control.leg_mode=decomposed', 'body_control.support_ramp_time=1'])
+    assert got == {'leg_control.friction_guard_gain': [0.002, 0.0, 0.02],      # YAML 1.1 reads 2e-3 as text
+                   'body_control.leg_mode': 'decomposed', 'body_control.support_ramp_time': 1.0}
+    for item, match in (('body_control.leg_mode=walk', 'leg_mode'), ('leg_control.friction_guard_gain=[1, 2]', '3 values'),
+                        ('gait.swing_time', 'NAME=VALUE'), ('gait.swing_tme=1', 'unknown parameter'),
+                        ('gait.swing_time=[1', 'not YAML'), ('gait.swing_time=-1', 'outside')):
+        with pytest.raises(P.ParameterError, match=match):
+            P.parse_overrides([item])

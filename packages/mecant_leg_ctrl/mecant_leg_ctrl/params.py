@@ -134,10 +134,10 @@ SCHEMA: dict[str, Spec] = {
                                               3, 0.0, 1.0),
     'leg_control.swing_pressure_time': _f('time constant of the low-pass that the pressure feedback subtracts [s]',
                                           0.05, 100.0),
-    'leg_control.friction_guard_ratio': _f('decomposed mode: horizontal/normal foot force above which the horizontal '
-                                           'position loops shed thrust [-]', 0.0, 2.0),
-    'leg_control.friction_guard_gain': _l('decomposed mode: voltage per actuator force beyond that ratio '
-                                          '[V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
+    'leg_control.friction_guard_ratio': _f('decomposed mode: horizontal/commanded normal foot force that the horizontal '
+                                           'position loops hold at most [-]', 0.0, 2.0),
+    'leg_control.friction_guard_gain': _l('decomposed mode: voltage per actuator-force error against that guarded foot '
+                                          'force [V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),
@@ -289,6 +289,38 @@ def validate(flat: Mapping[str, Any]) -> dict[str, Any]:
     for key in ('leg.s_r_range', 'leg.s_v_range', 'body_control.altitude_range'):
         if out[key][0] >= out[key][1]:
             raise ParameterError(f'{key}: lower bound must be below the upper bound')
+    return out
+
+
+def _number(v):
+    """YAML 1.1 reads ``2e-3`` (no dot) as a string; a number is meant."""
+    if isinstance(v, str):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+    return v
+
+
+def parse_overrides(items: list[str]) -> dict[str, object]:
+    """``NAME=VALUE`` strings (VALUE in YAML, as ``--set`` takes them) -> {NAME: value}, each checked
+    against :data:`SCHEMA`; a :class:`ParameterError` names the bad item."""
+    out = {}
+    for item in items:
+        name, sep, text = item.partition('=')
+        if not sep:
+            raise ParameterError(f'--set {item!r}: expected NAME=VALUE')
+        if name not in SCHEMA:
+            raise ParameterError(f'--set {item!r}: unknown parameter {name!r}')
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise ParameterError(f'--set {item!r}: VALUE is not YAML: {exc}') from exc
+        value = [_number(v) for v in value] if isinstance(value, list) else _number(value)
+        try:
+            out[name] = check_value(name, SCHEMA[name], value)
+        except ParameterError as exc:
+            raise ParameterError(f'--set {item!r}: {exc}') from exc
     return out
 
 
