@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How still a swinging foot is when the gait sets it down (issue 7, docs/WALKING.md "Swing servo").
 
-    python scripts/swing_transfer.py [--distance 0.45] [--duration 0.72]
+    python scripts/swing_transfer.py [--distance 0.45] [--duration SECONDS]
 
 One leg lifted, its foot moved along the body's x axis in a smooth step of
 the gait's transfer time, the machine standing on the others
@@ -17,16 +17,17 @@ from __future__ import annotations
 import argparse
 import sys
 
-from mecant_bringup.offline import OLD_SWING, swing_transfer
+from mecant_bringup.offline import OLD_SWING, swing_transfer, transfer_time
 from mecant_leg_ctrl import params
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--distance', type=float, default=0.45, help='[m] along the body x axis')
-    ap.add_argument('--duration', type=float, default=0.72, help='[s] of the transfer (60 %% of gait.swing_time)')
+    ap.add_argument('--duration', type=float, help='[s] of the transfer (default: the gait\'s, 60 %% of gait.swing_time)')
     args = ap.parse_args()
     new, old = params.load(), params.load(overrides=OLD_SWING)
+    args.duration = args.duration or transfer_time(new)
     print(f'{args.distance} m in {args.duration} s; 0.1-0.4 s after the transfer:')
     print('leg | speed over ground [m/s] (old servo) | from goal [mm] (old servo) | speed ratio')
     for leg in range(1, 7):

@@ -76,9 +76,9 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
 
 @pytest.mark.parametrize('leg', [3, 5])
 def test_a_swinging_leg_comes_to_rest_before_the_gait_sets_it_down(leg):
-    """A 0.45 m transfer in the gait's 0.72 s: 0.1-0.4 s later (the touch-down) the foot is within
+    """A 0.45 m transfer in the gait's transfer time (0.72 s): 0.1-0.4 s later (the touch-down) the foot is within
     6 cm of its goal and moves less than half as fast over the ground as with the old servo."""
-    new = swing_transfer(params.load(), leg, 0.45, 0.72)
-    old = swing_transfer(params.load(overrides=OLD_SWING), leg, 0.45, 0.72)
+    new = swing_transfer(params.load(), leg, 0.45)
+    old = swing_transfer(params.load(overrides=OLD_SWING), leg, 0.45)
     assert new['error'] < 0.06 and new['residual_speed'] < 0.45, new
     assert new['residual_speed'] < 0.5 * old['residual_speed'], (new, old)

@@ -15,12 +15,12 @@ from typing import Callable
 import numpy as np
 
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
-from mecant_body_ctrl.gait import smooth
+from mecant_body_ctrl.gait import SHIFT, smooth
 from mecant_leg_ctrl.leg import MODE_POSITION, Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
 
-__all__ = ['OfflineMachine', 'swing_transfer', 'OLD_SWING']
+__all__ = ['OfflineMachine', 'swing_transfer', 'transfer_time', 'OLD_SWING']
 
 #: The position servo before issue 7's touch-down work, the baseline of :func:`swing_transfer`: P and
 #: rate damping on the rotary, no speed feedforward nor pressure feedback, and the cylinders' lumped
@@ -77,10 +77,16 @@ class OfflineMachine:
         self.sim.close()
 
 
-def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: float = 0.72,
+def transfer_time(p: dict) -> float:
+    """The gait's transfer time [s]: the ``SHIFT`` part of ``gait.swing_time``."""
+    return (SHIFT[1] - SHIFT[0]) * p['gait.swing_time']
+
+
+def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: float | None = None,
                    window: tuple[float, float] = (0.1, 0.4)) -> dict:
     """A swing's transfer: ``leg`` lifted (``body/lift_legs``), its foot then moved ``distance``
-    [m] along the body's x axis in ``duration`` [s] (a smooth step), the others supporting.
+    [m] along the body's x axis in ``duration`` [s] (a smooth step; default the gait's
+    :func:`transfer_time`), the others supporting.
 
     Forward walking turns MECANT I's legs about their rotary axes, whose leg
     inertia on the oil of the motor and its hoses is a ~1 Hz mode: the
@@ -90,6 +96,7 @@ def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: floa
     transfer, when the gait sets the foot down, and the recorded ``t`` [s from
     the transfer's start], ``x`` (foot from its start, body frame), ``x_world``.
     """
+    duration = transfer_time(p) if duration is None else duration
     m = OfflineMachine(p, 'flat')
     rec = []
     try:
