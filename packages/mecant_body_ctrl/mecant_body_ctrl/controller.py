@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_POSITION, MODE_SUPPORT
+from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_POSITION, MODE_SUPPORT, MODE_SWING
 
 from . import distribution as D
 from . import feasibility as FZ
@@ -78,7 +78,8 @@ def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[in
 
     Supporting legs follow their force (``support``), their vertical force
     and horizontal position (``decomposed``, 6.2) or their position alone
-    (``position``, the baseline); legs in the air follow their swing target;
+    (``position``, the baseline); legs in the air follow their swing target
+    (``MODE_SWING``: position control that sheds thrust as the foot touches down);
     legs searching for the ground go down under ``search_force``.
     """
     zero = np.zeros(3)
@@ -92,7 +93,7 @@ def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[in
         else:
             cmds[i] = (MODE_SUPPORT, f, zero)
     for i, target in out.swing.items():
-        cmds[i] = (MODE_POSITION, zero, np.asarray(target, float))
+        cmds[i] = (MODE_SWING, zero, np.asarray(target, float))
     for i in out.search:
         cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero)
     return cmds

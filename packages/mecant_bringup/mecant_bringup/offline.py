@@ -16,7 +16,7 @@ import numpy as np
 
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
 from mecant_body_ctrl.gait import SHIFT, smooth
-from mecant_leg_ctrl.leg import MODE_POSITION, Command
+from mecant_leg_ctrl.leg import MODE_SWING, Command
 from mecant_sim.offline import OfflineLegs
 from mecant_sim.simulation import Simulation
 
@@ -110,7 +110,7 @@ def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: floa
         def command(t, i):
             if i != leg:
                 return body_command(t, i)
-            return Command(t, leg, MODE_POSITION, np.zeros(3),
+            return Command(t, leg, MODE_SWING, np.zeros(3),
                            start + [distance * smooth((t - t0) / duration), 0.0, 0.0])
 
         m.command = command

@@ -4,7 +4,7 @@
 read potentiometers and chamber pressures, estimate the actuator forces
 (Eq. 72), turn the commanded foot force into actuator forces (J^T, Eq.
 12-16), add the friction feedforward (5.4) and run the force controller of
-5.3; or, in position mode, a rate-limited position loop. Bad or stale input
+5.3; or, in the position modes, a rate-limited position loop. Bad or stale input
 never reaches the valves: the leg holds its position (or, without sensors,
 closes its valves) and says why. Pure numpy, no ROS.
 """
@@ -19,11 +19,12 @@ from . import kinematics as K
 from .force_control import estimate_force, make_controller, make_feedforward
 
 __all__ = ['LegController', 'Reading', 'Command', 'Status', 'MODE_IDLE', 'MODE_SUPPORT', 'MODE_DECOMPOSED',
-           'MODE_POSITION', 'FAULT_NONE', 'FAULT_STALE_SENSORS', 'FAULT_STALE_COMMAND', 'FAULT_BAD_INPUT',
+           'MODE_POSITION', 'MODE_SWING', 'FAULT_NONE', 'FAULT_STALE_SENSORS', 'FAULT_STALE_COMMAND', 'FAULT_BAD_INPUT',
            'FAULT_UNREACHABLE']
 
 # Same numbers as mecant_msgs LegCommand.MODE_* and LegState.FAULT_* (checked by the tests).
-MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION = 0, 1, 2, 3
+MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION, MODE_SWING = 0, 1, 2, 3, 4
+POSITION_MODES = (MODE_DECOMPOSED, MODE_POSITION, MODE_SWING)   # the command's position is used
 FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
 MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
 MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
@@ -149,7 +150,7 @@ class LegController:
         """Why a command is unusable, or None."""
         if c.leg_id != self.leg_id:
             return f'leg_id: command for leg {c.leg_id} sent to leg {self.leg_id}'
-        if c.mode not in (MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION):
+        if c.mode not in (MODE_IDLE, MODE_SUPPORT, *POSITION_MODES):
             return f'mode: {c.mode} is not a LegCommand.MODE_*'
         for name, values in (('force', c.force), ('position', c.position)):
             if (why := _bad(name, values)) is not None:
@@ -196,7 +197,8 @@ class LegController:
     def _friction_guard(self, joints, foot_force, normal) -> np.ndarray:
         """Decomposed mode (6.2): the actuator-force error of the horizontal actuators against the
         foot force they should hold: the present thrust, inside ``friction_guard_ratio`` times
-        the commanded normal force, with that normal force.
+        the commanded normal force, with that normal force. A swinging leg touching down
+        (``MODE_SWING``) uses it with its measured normal force.
 
         The body cannot scale thrusts it does not command (its feasibility
         check, 4.3, leaves friction out in this mode), and a position loop
@@ -206,6 +208,11 @@ class LegController:
         its place built before its normal force has come: the foot slips.
         The error (J^T, Eq. 12-16) is fed back on the radial and rotary
         actuators, which then shed what the changing normal force no longer holds.
+        A swinging foot lands moving (its rotary axis rings on the oil) and the
+        body takes its leg into the support only after a sensor period, a body
+        cycle and a servo cycle (~110 ms); meanwhile its position loop would
+        brace the foot against the soil: the leg sheds that thrust itself
+        (graph walk_soft decomposed max F_t/F_n 0.44-0.54 -> 0.33-0.39, four seeds).
         """
         want = np.array([foot_force[0], foot_force[1], max(float(normal), 0.0)])
         tangential, allowed = math.hypot(want[0], want[1]), self.guard_ratio * want[2]
@@ -214,9 +221,19 @@ class LegController:
         return K.actuator_forces(joints, want - foot_force, self.geo)
 
     def _enter(self, mode: int, joints):
+        """Switch modes bumplessly: the force controller continues from the present voltages, but
+        a leg coming down from position control starts its horizontal valves at null.
+
+        Those voltages are the swing servo's transient (moving the leg, damping
+        its rotary axis on the oil); kept on a foot that has stopped in the
+        soil, they keep turning the leg against it and build the thrust the
+        foot then slips under (the P gain meets a carried-over integral only at
+        ~140 N: graph walk_soft max F_t/F_n 0.40-0.50 -> 0.31-0.36, four seeds).
+        """
         if mode == self.mode:
             return
-        self.controller.reset(self.voltage)
+        keep = np.array([0.0, 1.0, 0.0]) if self.mode in (MODE_POSITION, MODE_SWING) else np.ones(3)
+        self.controller.reset(self.voltage * keep)
         self.feedforward.reset()
         self.target, self.nominal = None, joints.copy()
         self._slow_force = None
@@ -255,7 +272,7 @@ class LegController:
             return self._out(self._hold(joints), status)
 
         goal = None
-        if command.mode in (MODE_DECOMPOSED, MODE_POSITION):
+        if command.mode in POSITION_MODES:
             try:
                 goal = K.inverse(command.position - self.hip, self.geo)
             except ValueError as exc:
@@ -267,9 +284,12 @@ class LegController:
         self._enter(command.mode, joints)
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
-        if self.mode == MODE_POSITION:
+        if self.mode in (MODE_POSITION, MODE_SWING):
             u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
-            return self._out(u - self.kp_swing * self._force_change(est), status)
+            u = u - self.kp_swing * self._force_change(est)
+            if self.mode == MODE_SWING and est[1] > 0.5 * self.contact_force:   # touching down
+                u = u + self.guard_gain * self._friction_guard(joints, status.foot_force, status.foot_force[2])
+            return self._out(u, status)
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
             ref = self.feedforward.update(now, ref, reading.velocity)

@@ -30,8 +30,9 @@ def leg():
 
 def test_mode_and_fault_numbers_match_the_messages():
     from mecant_msgs.msg import LegCommand, LegState
-    assert (L.MODE_IDLE, L.MODE_SUPPORT, L.MODE_DECOMPOSED, L.MODE_POSITION) == (
-        LegCommand.MODE_IDLE, LegCommand.MODE_SUPPORT, LegCommand.MODE_DECOMPOSED, LegCommand.MODE_POSITION)
+    assert (L.MODE_IDLE, L.MODE_SUPPORT, L.MODE_DECOMPOSED, L.MODE_POSITION, L.MODE_SWING) == (
+        LegCommand.MODE_IDLE, LegCommand.MODE_SUPPORT, LegCommand.MODE_DECOMPOSED, LegCommand.MODE_POSITION,
+        LegCommand.MODE_SWING)
     assert (L.FAULT_STALE_SENSORS, L.FAULT_STALE_COMMAND, L.FAULT_BAD_INPUT, L.FAULT_UNREACHABLE) == (
         LegState.FAULT_STALE_SENSORS, LegState.FAULT_STALE_COMMAND, LegState.FAULT_BAD_INPUT,
         LegState.FAULT_UNREACHABLE)
@@ -131,6 +132,49 @@ def test_switch_to_support_is_bumpless(leg):
     u, st = leg.step(t, reading(t, joints=q, force=(0, 2000.0, 0)), support(t, (0, 0, 500.0)))
     assert 0.5 < u_pos[1] < 2.0
     assert u[1] == pytest.approx(u_pos[1], abs=0.05)
+
+
+def test_coming_down_from_a_swing_the_horizontal_valves_start_at_null(leg):
+    """The swing servo's horizontal voltages (its transient) are not carried into the force loop:
+    on a foot stopped in the soil they would keep turning the leg against it."""
+    q = np.array([0.15, 0.1, np.pi / 2])
+    goal = leg.hip + K.forward(q + np.array([0.02, 0.01, -0.1]))
+    for k in range(5):
+        u_swing, _ = leg.step(k * DT, reading(k * DT, joints=q, force=(0.0, 0.0, 0.0)),
+                              L.Command(k * DT, 1, L.MODE_SWING, position=goal))
+    assert np.all(np.abs(u_swing) > 0.3)
+    t = 5 * DT
+    u, st = leg.step(t, reading(t, joints=q, force=(0.0, 0.0, 0.0)), support(t, (0.0, 0.0, 0.0)))
+    assert st.mode == L.MODE_SUPPORT
+    assert u[[0, 2]] == pytest.approx([0.0, 0.0], abs=1e-6)
+    assert u[1] == pytest.approx(u_swing[1], abs=0.05)                 # the vertical stays bumpless
+
+
+def test_a_swing_touching_down_sheds_thrust_beyond_the_friction_guard():
+    """In the air a swing is plain position control; once its vertical actuator carries half the
+    contact force, the radial and rotary valves work against thrust beyond
+    ``friction_guard_ratio`` times the measured normal force."""
+    q = np.array([0.15, 0.1, np.pi / 2])
+
+    def voltages(mode, foot_force):
+        leg = L.LegController(P, 1)
+        goal = leg.hip + K.forward(q)
+        u, st = leg.step(0.0, reading(0.0, joints=q, force=K.actuator_forces(q, foot_force)),
+                         L.Command(0.0, 1, mode, position=goal))
+        return u, st
+
+    airborne = np.array([40.0, -30.0, 50.0])       # inertia and noise of a leg in the air
+    assert K.actuator_forces(q, airborne)[1] < 0.5 * P['leg_control.contact_force']
+    assert voltages(L.MODE_SWING, airborne)[0] == pytest.approx(voltages(L.MODE_POSITION, airborne)[0], abs=1e-12)
+    landing = np.array([250.0, -120.0, 700.0])
+    u_swing, st = voltages(L.MODE_SWING, landing)
+    assert st.mode == L.MODE_SWING
+    u_position, _ = voltages(L.MODE_POSITION, landing)
+    ratio = P['leg_control.friction_guard_ratio']
+    excess = K.actuator_forces(q, np.r_[landing[:2] * (1.0 - ratio * 700.0 / np.hypot(*landing[:2])), 0.0])
+    for k in (0, 2):
+        assert np.sign(u_swing[k] - u_position[k]) == -np.sign(excess[k]) and abs(u_swing[k] - u_position[k]) > 0.1
+    assert u_swing[1] == pytest.approx(u_position[1])
 
 
 def test_end_of_stroke_near_is_reported(leg):
