@@ -124,7 +124,8 @@
       friction_guard_ratio: 0.05           # [-] decomposed (6.2): the horizontal/normal foot force its radial and rotary loops
                                            # hold at most; the excess (and the thrust a changing normal force no longer holds)
                                            # is fed back (LegController._friction_guard). est.: 0.25 -> 0.05 took the offline
-                                           # walk_flat max F_t/F_n from 0.62 to 0.30 (four seeds)
+                                           # walk_flat max F_t/F_n from 0.62 to 0.30 (four seeds). A swing (LegCommand.MODE_SWING)
+                                           # touching down holds the same against its measured normal force
       friction_guard_gain: [2.0e-3, 0.0, 0.02]  # [V/N, V/N, V/(N m)] voltage per actuator force of that error. est.: 5e-3 on
                                            # the radial rang (+-300 N lateral) after touch-downs on the graph's delays
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary

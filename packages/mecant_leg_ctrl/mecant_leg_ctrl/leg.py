@@ -212,7 +212,8 @@ class LegController:
         body takes its leg into the support only after a sensor period, a body
         cycle and a servo cycle (~110 ms); meanwhile its position loop would
         brace the foot against the soil: the leg sheds that thrust itself
-        (graph walk_soft decomposed max F_t/F_n 0.44-0.54 -> 0.33-0.39, four seeds).
+        (with the null start of :meth:`_enter`, graph walk_soft decomposed, max
+        F_t/F_n over 60 s runs: median 0.45, five runs -> 0.39, nine).
         """
         want = np.array([foot_force[0], foot_force[1], max(float(normal), 0.0)])
         tangential, allowed = math.hypot(want[0], want[1]), self.guard_ratio * want[2]
@@ -228,7 +229,8 @@ class LegController:
         its rotary axis on the oil); kept on a foot that has stopped in the
         soil, they keep turning the leg against it and build the thrust the
         foot then slips under (the P gain meets a carried-over integral only at
-        ~140 N: graph walk_soft max F_t/F_n 0.40-0.50 -> 0.31-0.36, four seeds).
+        ~140 N). With the touch-down guard, graph walk_soft full force control,
+        max F_t/F_n over 60 s runs: median 0.44 (five runs) -> 0.40 (nine).
         """
         if mode == self.mode:
             return

@@ -135,9 +135,10 @@ SCHEMA: dict[str, Spec] = {
     'leg_control.swing_pressure_time': _f('time constant of the low-pass that the pressure feedback subtracts [s]',
                                           0.05, 100.0),
     'leg_control.friction_guard_ratio': _f('decomposed mode: horizontal/commanded normal foot force that the horizontal '
-                                           'position loops hold at most [-]', 0.0, 2.0),
-    'leg_control.friction_guard_gain': _l('decomposed mode: voltage per actuator-force error against that guarded foot '
-                                          'force [V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
+                                           'position loops hold at most (a swing touching down: /measured normal) [-]',
+                                           0.0, 2.0),
+    'leg_control.friction_guard_gain': _l('decomposed mode and touching-down swings: voltage per actuator-force error '
+                                          'against that guarded foot force [V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),
