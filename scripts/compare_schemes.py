@@ -2,7 +2,7 @@
 """Walk each scenario under the three control schemes and compare them (issue 7, thesis 6.2).
 
     python scripts/compare_schemes.py [--runs walk_flat,walk_soft,...] [--schemes support,decomposed,position]
-                                      [--duration S] [--out out/compare]
+                                      [--duration S] [--seeds 0,1,2,3] [--out out/compare]
 
 For every run and scheme (``body_control.leg_mode``: ``support`` = full force
 control, ``decomposed`` = vertical force / horizontal position (6.2),
@@ -11,7 +11,10 @@ on the in-process graph, records a bag and computes the walking figures of
 :func:`mecant_bringup.analysis.walk_figures` from it. Writes ``table.md``
 (Markdown, one row per run and scheme, and the walk_soft ratios against the
 baseline) and PNGs: attitude traces, gait diagram, foot trajectories and the
-force distribution over a stride.
+force distribution over a stride. With several ``--seeds`` the table and the
+plots are the first seed's, and a second table gives figures' range and
+median over the seeds: the in-process graph is not repeatable, and a single
+run's maximum (the slip ratio above all) is weak evidence.
 """
 from __future__ import annotations
 
@@ -53,6 +56,24 @@ def table(results: dict) -> str:
             ratios = ', '.join(f'{k} {f[k] / base[k]:.2f}' for k in ('rms_roll', 'rms_pitch', 'energy',
                                                                       'interaction_force') if base.get(k))
             lines.append(f'\n{run}, {scheme} / position: {ratios}')
+    return '\n'.join(lines) + '\n'
+
+
+SPREAD = ('max_slip_ratio', 'max_attitude', 'rms_pitch', 'speed')
+
+
+def spread_table(runs: dict, seeds: list[int]) -> str:
+    """Markdown: per run and scheme, min-max (median) of the ``SPREAD`` figures over ``seeds``."""
+    cols = [c for c in COLUMNS if c[0] in SPREAD]
+    lines = [f'\nOver seeds {", ".join(map(str, seeds))}: min-max (median)\n',
+             '| run | scheme | ' + ' | '.join(c[1] for c in cols) + ' |',
+             '| --- | --- | ' + ' | '.join('---:' for _ in cols) + ' |']
+    for (run, scheme), figures in runs.items():
+        cells = []
+        for k, _, fmt in cols:
+            v = np.array([f.get(k, np.nan) for f in figures]) * SCALE.get(k, 1.0)
+            cells.append(f'{fmt.format(np.min(v))}-{fmt.format(np.max(v))} ({fmt.format(np.median(v))})')
+        lines.append(f'| {run} | {scheme} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines) + '\n'
 
 
@@ -121,30 +142,38 @@ def main() -> int:
     ap.add_argument('--schemes', default=','.join(SCHEMES))
     ap.add_argument('--duration', type=float, help='simulated seconds per run (default: the run file\'s)')
     ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--seeds', help='comma-separated seeds (default: --seed); the table and plots are the first\'s')
     ap.add_argument('--out', type=pathlib.Path, default=pathlib.Path('out/compare'))
     args = ap.parse_args()
+    try:
+        seeds = [int(x) for x in args.seeds.split(',')] if args.seeds else [args.seed]
+    except ValueError:
+        print(f'compare_schemes: --seeds {args.seeds!r}: not a comma-separated list of integers', file=sys.stderr)
+        return 2
     args.out.mkdir(parents=True, exist_ok=True)
-    results, series = {}, {}
+    results, series, over_seeds = {}, {}, {}
     for name in args.runs.split(','):
         run = load_run(name)
         for scheme in args.schemes.split(','):
             if scheme not in SCHEMES:
                 print(f'compare_schemes: unknown scheme {scheme!r} ({", ".join(SCHEMES)})', file=sys.stderr)
                 return 2
-            bag = args.out / f'{name}_{scheme}'
-            if bag.exists():
-                import shutil
-                shutil.rmtree(bag)
-            wall, _ = record_run(run, bag, args.duration, seed=args.seed,
-                                 overrides={'body_control.leg_mode': scheme})
-            s = A.read_bag(bag)
-            results[(name, scheme)] = A.walk_figures(s, run.settle)
-            series[(name, scheme)] = s
-            f = results[(name, scheme)]
-            print(f'{name:12s} {scheme:10s} RMS roll {f["rms_roll"]:.2f} pitch {f["rms_pitch"]:.2f} deg, '
-                  f'energy {f["energy"] / 1e3:.1f} kJ, interaction {f.get("interaction_force", 0):.0f} N, '
-                  f'belly {f["belly_contacts"]:.0f}, speed {f["speed"]:.3f} m/s ({wall:.0f} s wall)', flush=True)
-    text = table(results)
+            for seed in seeds:
+                bag = args.out / (f'{name}_{scheme}' if seed == seeds[0] else f'{name}_{scheme}_seed{seed}')
+                if bag.exists():
+                    import shutil
+                    shutil.rmtree(bag)
+                wall, _ = record_run(run, bag, args.duration, seed=seed, overrides={'body_control.leg_mode': scheme})
+                s = A.read_bag(bag)
+                f = A.walk_figures(s, run.settle)
+                over_seeds.setdefault((name, scheme), []).append(f)
+                if seed == seeds[0]:
+                    results[(name, scheme)], series[(name, scheme)] = f, s
+                print(f'{name:12s} {scheme:10s} seed {seed}: RMS roll {f["rms_roll"]:.2f} pitch {f["rms_pitch"]:.2f} '
+                      f'deg, energy {f["energy"] / 1e3:.1f} kJ, interaction {f.get("interaction_force", 0):.0f} N, '
+                      f'max Ft/Fn {f.get("max_slip_ratio", float("nan")):.2f}, belly {f["belly_contacts"]:.0f}, '
+                      f'speed {f["speed"]:.3f} m/s ({wall:.0f} s wall)', flush=True)
+    text = table(results) + (spread_table(over_seeds, seeds) if len(seeds) > 1 else '')
     (args.out / 'table.md').write_text(text)
     print(text)
     files = plots(series, args.out)
