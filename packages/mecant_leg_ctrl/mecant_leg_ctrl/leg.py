@@ -213,7 +213,7 @@ class LegController:
         cycle and a servo cycle (~110 ms); meanwhile its position loop would
         brace the foot against the soil: the leg sheds that thrust itself
         (with the null start of :meth:`_enter`, graph walk_soft decomposed, max
-        F_t/F_n over 60 s runs: median 0.45, five runs -> 0.39, nine).
+        F_t/F_n over 60 s runs: median 0.45, five runs -> 0.39, thirteen).
         """
         want = np.array([foot_force[0], foot_force[1], max(float(normal), 0.0)])
         tangential, allowed = math.hypot(want[0], want[1]), self.guard_ratio * want[2]
@@ -230,7 +230,7 @@ class LegController:
         soil, they keep turning the leg against it and build the thrust the
         foot then slips under (the P gain meets a carried-over integral only at
         ~140 N). With the touch-down guard, graph walk_soft full force control,
-        max F_t/F_n over 60 s runs: median 0.44 (five runs) -> 0.40 (nine).
+        max F_t/F_n over 60 s runs: median 0.44 (five runs) -> 0.36 (thirteen).
         """
         if mode == self.mode:
             return
