@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import shutil
 import sys
 
 import numpy as np
@@ -161,7 +162,6 @@ def main() -> int:
             for seed in seeds:
                 bag = args.out / (f'{name}_{scheme}' if seed == seeds[0] else f'{name}_{scheme}_seed{seed}')
                 if bag.exists():
-                    import shutil
                     shutil.rmtree(bag)
                 wall, _ = record_run(run, bag, args.duration, seed=seed, overrides={'body_control.leg_mode': scheme})
                 s = A.read_bag(bag)

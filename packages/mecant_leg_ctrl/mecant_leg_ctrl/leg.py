@@ -25,6 +25,7 @@ __all__ = ['LegController', 'Reading', 'Command', 'Status', 'MODE_IDLE', 'MODE_S
 # Same numbers as mecant_msgs LegCommand.MODE_* and LegState.FAULT_* (checked by the tests).
 MODE_IDLE, MODE_SUPPORT, MODE_DECOMPOSED, MODE_POSITION, MODE_SWING = 0, 1, 2, 3, 4
 POSITION_MODES = (MODE_DECOMPOSED, MODE_POSITION, MODE_SWING)   # the command's position is used
+POSITION_CONTROL = (MODE_POSITION, MODE_SWING)                  # every actuator on the position loop
 FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
 MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
 MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
@@ -97,6 +98,7 @@ class LegController:
         self.dt = p['leg_control.servo_period']
         self.margin = p['leg.end_of_stroke_margin']
         self.contact_force = p['leg_control.contact_force']
+        self.touching_force = 0.5 * self.contact_force   # below: contact off; above, a swing is touching down
         self.k_leg = np.asarray(p['hydraulics.leg_stiffness'], float)
         self.kx = np.asarray(p['leg_control.position_gain'], float)
         self.kx_swing = np.asarray(p['leg_control.swing_gain'], float)
@@ -234,7 +236,7 @@ class LegController:
         """
         if mode == self.mode:
             return
-        keep = np.array([0.0, 1.0, 0.0]) if self.mode in (MODE_POSITION, MODE_SWING) else np.ones(3)
+        keep = np.array([0.0, 1.0, 0.0]) if self.mode in POSITION_CONTROL else np.ones(3)
         self.controller.reset(self.voltage * keep)
         self.feedforward.reset()
         self.target, self.nominal = None, joints.copy()
@@ -286,10 +288,10 @@ class LegController:
         self._enter(command.mode, joints)
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints), status)
-        if self.mode in (MODE_POSITION, MODE_SWING):
+        if self.mode in POSITION_CONTROL:
             u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
             u = u - self.kp_swing * self._force_change(est)
-            if self.mode == MODE_SWING and est[1] > 0.5 * self.contact_force:   # touching down
+            if self.mode == MODE_SWING and est[1] > self.touching_force:
                 u = u + self.guard_gain * self._friction_guard(joints, status.foot_force, status.foot_force[2])
             return self._out(u, status)
         ref = K.actuator_forces(joints, command.force, self.geo)
@@ -312,7 +314,7 @@ class LegController:
         status.foot_force = K.foot_force(joints, est, self.geo)
         if est[1] > self.contact_force:
             self.contact = True
-        elif est[1] < 0.5 * self.contact_force:
+        elif est[1] < self.touching_force:
             self.contact = False
         status.contact = self.contact
         status.end_of_stroke_near = bool(np.any(np.minimum(joints - self.lo, self.hi - joints) < self.margin))
