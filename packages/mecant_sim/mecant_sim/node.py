@@ -129,13 +129,25 @@ class SimulatorNode(Node):
         self.followers[name] = [period, stamp.sec + stamp.nanosec * 1e-9, True]
 
     def lagging(self) -> list[str]:
-        """Lockstep: controllers more than one of their periods behind sim time.
+        """Lockstep: controllers whose next output is due at (or before) sim time and not yet heard.
+
+        The simulation stops at a follower's due instant, last stamp + period:
+        its timer then fires at exactly that sim time, on the sensors of that
+        instant, and its valve command acts from that instant on, as on the
+        machine and in the offline stack (a leg servo every 4th sample, 1.2.2).
+        Letting the simulation run on a tick or more past the due instant (the
+        1.5 ms tolerance before) made each servo fire 1-6 ms late on sensors up
+        to 5 ms old, a delay that walk_soft's touch-downs and the attitude loop
+        felt (docs/WALKING.md, Known problems 1). The stop is the first tick at
+        or past the due instant, and a follower whose timer fired late keeps
+        that phase, so the simulation never waits on a timer that is not due,
+        whatever the clock period.
 
         One that stays silent is dropped (and logged): after 1 s of wall time
         once it has been heard, after 30 s if it never was (process start-up).
         """
         t, now = self.sim.t, time.monotonic()
-        late = [n for n, (period, stamp, _) in self.followers.items() if t - stamp > period + 1.5e-3]
+        late = [n for n, (period, stamp, _) in self.followers.items() if t - stamp >= period - 1e-6]
         if not late:
             self._late_since = None
             return late
