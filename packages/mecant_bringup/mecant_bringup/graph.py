@@ -4,9 +4,9 @@
 console scripts: one rclpy context (own DDS domain if asked), one
 EventsExecutor serving every node, the simulator's physics
 (stepped by a wall timer of the simulator node, ``SimulatorNode.start``). Faster than real time the simulator runs in
-*lockstep*: it never gets more than one servo period ahead of a leg
-controller or one body period ahead of the body controller, so control is
-the same at any speed.
+*lockstep*: it stops at each leg servo's and the body cycle's due instant
+until that controller has answered, so each runs on time, on the sensors
+of that instant, and control is the same at any speed.
 
     with MachineGraph('soft_soil') as g:
         g.run(10.0, on_tick=...)

@@ -3,8 +3,10 @@
 :class:`OfflineMachine` wires :class:`mecant_body_ctrl.controller.BodyController`
 and six :class:`mecant_leg_ctrl.leg.LegController` to a
 :class:`mecant_sim.simulation.Simulation` at their own rates (sensors 100 Hz,
-leg servos 25 Hz, body 30 Hz with rules every 160 ms), passing exactly what
-the messages carry. Use it for parameter studies and tuning, where DDS timing
+leg servos 25 Hz on every 4th sample, body every 33 ms on its own clock
+with rules every 160 ms), passing exactly what the messages carry, with the
+timing of the lockstep graph: a leg's servo uses the sensors of its instant
+and the last body command; the body uses the last sample and leg states. Use it for parameter studies and tuning, where DDS timing
 would only add noise; the ROS graph (:mod:`mecant_bringup.graph`) runs the
 same modules.
 """
@@ -62,16 +64,27 @@ class OfflineMachine:
         return self.commands.get(leg)
 
     def run(self, seconds: float, each_sample: Callable[[float], None] | None = None):
+        """Advance ``seconds``; ``each_sample(t)`` after every sensor sample.
+
+        The body runs on its own 33 ms grid, like its timer in the graph,
+        not on the servos' 40 ms: aligned with them (the first sample after
+        each due time, as this did before) it ran at 25 Hz on leg states of
+        that very instant, and the offline decomposed walk_soft maxima were
+        0.28-0.36 where the graph's are 0.34-0.57 (0.30-0.50 on its own grid).
+        """
         period = self.p['body_control.period']
 
         def sample(t):
             self._imu = self.sim.imu(self.p['sim.sensor_period'])
-            if t >= self._next_body - 1e-9:
-                self._body_step(t)
-                self._next_body = t + period
             if each_sample is not None:
                 each_sample(t)
-        self.legs.run(seconds, self.command, sample)
+
+        def tick(t):
+            if t >= self._next_body - 1e-9:
+                self._body_step(t)
+                while self._next_body <= t + 1e-9:
+                    self._next_body += period
+        self.legs.run(seconds, self.command, sample, tick)
 
     def close(self):
         self.sim.close()

@@ -28,14 +28,25 @@ class OfflineLegs:
         self.readings: list[list[Reading]] = [[] for _ in range(6)]
         self.status: list[Status | None] = [None] * 6
         self.per_sample = int(round(p['sim.sensor_period'] / sim.dt))
+        self.per_tick = max(1, int(round(p['sim.clock_period'] / sim.dt)))
         self.per_servo = int(round(p['leg_control.servo_period'] / p['sim.sensor_period']))
         self.samples = 0
 
     def run(self, seconds: float, command: Callable[[float, int], Command | None],
-            each_sample: Callable[[float], None] | None = None) -> None:
-        """Advance ``seconds``; ``command(t, leg_id)`` gives each leg's command at its servo instant."""
+            each_sample: Callable[[float], None] | None = None,
+            each_tick: Callable[[float], None] | None = None) -> None:
+        """Advance ``seconds``; ``command(t, leg_id)`` gives each leg's command at its servo instant.
+
+        ``each_sample(t)`` follows every sensor sample (after the servos),
+        ``each_tick(t)`` every ``sim.clock_period`` (after ``each_sample`` at a
+        sample): a controller on a clock of its own, as the body's.
+        """
+        ticks = [self.per_tick] * (self.per_sample // self.per_tick) if each_tick else [self.per_sample]
         for _ in range(int(round(seconds / (self.per_sample * self.sim.dt)))):
-            self.sim.step(self.per_sample)
+            for n in ticks[:-1]:
+                self.sim.step(n)
+                each_tick(self.sim.t)
+            self.sim.step(ticks[-1])
             t = self.sim.t
             for i, s in enumerate(self.sim.sensors()):
                 r = Reading(t, s.position, s.velocity, s.pressure_a, s.pressure_b, s.supply)
@@ -48,6 +59,8 @@ class OfflineLegs:
                     self.sim.set_valves(i + 1, u)
             if each_sample is not None:
                 each_sample(t)
+            if each_tick is not None:
+                each_tick(t)
 
 
 def support_command(p: dict, share: float | None = None) -> Callable[[float, int], Command]:
