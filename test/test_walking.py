@@ -40,6 +40,13 @@ def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(
     assert np.degrees(np.abs(r[:, 2:]).max()) < 5.0
 
 
+def max_slip(forces) -> float:
+    """Max F_t/F_n of the supporting feet after the 2 s start (``walk``'s ``forces``)."""
+    t = np.array([r[0] for r in forces])
+    f = np.transpose(np.array([r[1] for r in forces]), (1, 0, 2))[:, t >= 2.0]
+    return A.slip_ratios(t[t >= 2.0], f)[0]
+
+
 def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
     """Decomposed (6.2): position loops keep the thrust they built while a leg's normal force
     comes and goes; with the friction guard the supporting feet stay below the issue's 0.4."""
@@ -48,10 +55,17 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
         forces = []
         walk('decomposed', 20.0, speed=0.13, forces=forces,
              overrides=None if gain is None else {'leg_control.friction_guard_gain': gain})
-        t = np.array([r[0] for r in forces])
-        f = np.transpose(np.array([r[1] for r in forces]), (1, 0, 2))[:, t >= 2.0]
-        ratios[name] = A.slip_ratios(t[t >= 2.0], f)[0]
+        ratios[name] = max_slip(forces)
     assert ratios['guard'] < 0.4 and ratios['guard'] < 0.7 * ratios['none'], ratios
+
+
+@pytest.mark.parametrize('scheme', ['support', 'decomposed'])
+def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target(scheme):
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.27 here).
+    Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results)."""
+    forces = []
+    walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
+    assert max_slip(forces) < 0.4
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):

@@ -77,8 +77,9 @@ def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[in
     """What to send each leg: {leg: (LegCommand mode, force, position)}, body frame.
 
     Supporting legs follow their force (``support``), their vertical force
-    and horizontal position (``decomposed``, 6.2) or their position alone
-    (``position``, the baseline); legs in the air follow their swing target
+    and horizontal position (``decomposed``, 6.2; while being loaded, their
+    vertical force with no horizontal force: :meth:`BodyController.foot_targets`)
+    or their position alone (``position``, the baseline); legs in the air follow their swing target
     (``MODE_SWING``: position control that sheds thrust as the foot touches down);
     legs searching for the ground go down under ``search_force``.
     """
@@ -90,6 +91,8 @@ def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[in
             cmds[i] = (MODE_DECOMPOSED, f, out.positions[i])
         elif leg_mode == 'position' and i in out.positions:
             cmds[i] = (MODE_POSITION, f, out.positions[i])
+        elif leg_mode == 'decomposed':
+            cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, f[2]]), zero)
         else:
             cmds[i] = (MODE_SUPPORT, f, zero)
     for i, target in out.swing.items():
@@ -638,6 +641,10 @@ class BodyController:
         self._to_body = R.path_to_body(roll, pitch)
         self._feet_z = {i: float(legs[i].foot[2]) for i in support}
         self._anchors = {i: self._anchors.get(i, self._to_body.T @ legs[i].foot) for i in support}
+        if self.leg_mode == 'decomposed':   # a leg being loaded joins where its foot has come to rest
+            for i in support:
+                if i in self._loading:
+                    self._anchors[i] = self._to_body.T @ legs[i].foot
         if self.mode in ('motion', 'walk'):
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
             for a in self._anchors.values():
@@ -665,12 +672,20 @@ class BodyController:
         """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.
 
         Decomposed: the anchor's place at the foot's present height (only the
-        horizontal actuators follow it). The baseline holds every foot at the
-        altitude reference below the body, as the machine stood before force
-        control: no force feedback at all.
+        horizontal actuators follow it). A leg in its loading ramp (4.4) has
+        none: it is force-controlled with no horizontal force, and its anchor
+        follows the foot until the ramp ends. Held at the place where it
+        joined, its position loops braced a foot still moving from the swing
+        against soil that did not yet carry it (walk_soft, eight seeds, max
+        F_t/F_n: offline mean 0.38 -> 0.34, three runs -> one at 0.4 or more;
+        graph median 0.385 -> 0.37, worst 0.54 -> 0.42). The baseline holds
+        every foot at the altitude reference below the body, as the machine
+        stood before force control: no force feedback at all.
         """
         out = {}
         for i, a in self._anchors.items():
+            if self.leg_mode == 'decomposed' and i in self._loading:
+                continue
             target = self._to_body @ a
             target[2] = -self.altitude_ref if self.leg_mode == 'position' else self._feet_z[i]
             out[i] = target

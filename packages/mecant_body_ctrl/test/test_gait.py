@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from mecant_body_ctrl import gait as G
-from mecant_body_ctrl.controller import BodyController, LegInput, Operator
+from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
+from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_SUPPORT
 from mecant_leg_ctrl import params
 
 P = params.load()
@@ -132,6 +133,40 @@ def test_a_landed_leg_is_loaded_from_the_force_it_already_carries(carried):
     out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
     assert out.forces[3][2] == pytest.approx(carried, abs=1.0)
     assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
+
+
+def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_foot_came_to_rest():
+    """Decomposed (6.2) with 4.4's loading ramp: the landed leg sheds its thrust while its normal
+    force builds (no position loop bracing a foot the soil does not yet hold), then holds its
+    foot's place."""
+    c = BodyController({**P, 'body_control.leg_mode': 'decomposed'})
+    ramp, t = P['body_control.support_ramp_time'], 0.0
+    legs = legs_at(CENTRES, t)
+    c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    while t < 1.0:                                   # leg 3 off the ground for longer than a ramp
+        t += 0.033
+        legs = legs_at(CENTRES, t)
+        legs[3].contact = False
+        c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    landed = t
+    foot = CENTRES[2].copy()
+    while t < landed + 0.8 * ramp:                   # landed, still moving: the ramp follows it
+        t += 0.033
+        foot += [0.003, 0.0, 0.0]
+        legs = legs_at(CENTRES, t)
+        legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t, force=np.array([150.0, -80.0, 200.0]))
+        out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+        mode, force, _ = leg_commands(out, c.leg_mode, 500.0)[3]
+        assert mode == MODE_SUPPORT and force[:2] == pytest.approx([0.0, 0.0]) and force[2] > 0.0
+        assert leg_commands(out, c.leg_mode, 500.0)[1][0] == MODE_DECOMPOSED
+    while t < landed + 1.5 * ramp:
+        t += 0.033
+        legs = legs_at(CENTRES, t)
+        legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t)
+        out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
+    mode, force, place = leg_commands(out, c.leg_mode, 500.0)[3]
+    assert mode == MODE_DECOMPOSED                   # where the foot came to rest, 24 mm from where it landed
+    assert np.linalg.norm(place[:2] - foot[:2]) < 5e-3 < np.linalg.norm(place[:2] - CENTRES[2][:2]) - 0.015
 
 
 def test_tetrapod_steps_in_its_three_pairs():
