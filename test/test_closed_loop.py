@@ -75,9 +75,10 @@ def _altitude_attitude_failures(tmp_path) -> list[str]:
 
 
 def test_altitude_attitude_recovers_five_degrees_and_follows_the_altitude_steps(tmp_path):
-    """Issue 6's Figs. 80-83 run. The in-process graph is not repeatable (executor timing,
-    docs/CLOSED_LOOP.md): about one full-suite run in three has missed the 1 s recovery by
-    0.02-0.5 s, never a run alone; after a miss the run is repeated and must meet every check."""
+    """Issue 6's Figs. 80-83 run. The in-process graph is not bit-for-bit repeatable (the
+    executor's order within one instant, docs/CLOSED_LOOP.md): before the lockstep stopped at
+    each servo's due instant, about one full-suite run in three missed the 1 s recovery; after a
+    miss the run is repeated and must meet every check."""
     first = _altitude_attitude_failures(tmp_path / 'first')
     if first:
         again = _altitude_attitude_failures(tmp_path / 'again')
