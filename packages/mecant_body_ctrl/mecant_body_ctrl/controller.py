@@ -676,9 +676,9 @@ class BodyController:
         none: it is force-controlled with no horizontal force, and its anchor
         follows the foot until the ramp ends. Held at the place where it
         joined, its position loops braced a foot still moving from the swing
-        against soil that did not yet carry it (walk_soft, eight seeds, max
-        F_t/F_n: offline mean 0.38 -> 0.34, three runs -> one at 0.4 or more;
-        graph median 0.385 -> 0.37, worst 0.54 -> 0.42). The baseline holds
+        against soil that did not yet carry it (max F_t/F_n, 60 s graph runs:
+        walk_soft seeds 0-7 median 0.365 -> 0.34, walk_hole seeds 0-3 median
+        0.62 -> 0.31; offline walk_soft seeds 0-3 mean 0.38 -> 0.33). The baseline holds
         every foot at the altitude reference below the body, as the machine
         stood before force control: no force feedback at all.
         """

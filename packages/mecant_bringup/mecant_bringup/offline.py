@@ -6,9 +6,9 @@ and six :class:`mecant_leg_ctrl.leg.LegController` to a
 leg servos 25 Hz on every 4th sample, body every 33 ms on its own clock
 with rules every 160 ms), passing exactly what the messages carry, with the
 timing of the lockstep graph: a leg's servo uses the sensors of its instant
-and the last body command; the body uses the last sample and leg states. Use it for parameter studies and tuning, where DDS timing
-would only add noise; the ROS graph (:mod:`mecant_bringup.graph`) runs the
-same modules.
+and the last body command; the body uses the last sample and leg states.
+Use it for parameter studies and tuning, where DDS timing would only add
+noise; the ROS graph (:mod:`mecant_bringup.graph`) runs the same modules.
 """
 from __future__ import annotations
 

@@ -41,10 +41,11 @@ class OfflineLegs:
         ``each_tick(t)`` every ``sim.clock_period`` (after ``each_sample`` at a
         sample): a controller on a clock of its own, as the body's.
         """
-        ticks = [self.per_tick] * (self.per_sample // self.per_tick) if each_tick else [self.per_sample]
+        calls = max(1, self.per_sample // self.per_tick) if each_tick else 1   # per sample: one per clock tick
+        ticks = [self.per_tick] * (calls - 1) + [self.per_sample - self.per_tick * (calls - 1)]   # physics steps each
         for _ in range(int(round(seconds / (self.per_sample * self.sim.dt)))):
-            for n in ticks[:-1]:
-                self.sim.step(n)
+            for steps in ticks[:-1]:
+                self.sim.step(steps)
                 each_tick(self.sim.t)
             self.sim.step(ticks[-1])
             t = self.sim.t
