@@ -640,11 +640,9 @@ class BodyController:
         self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
         self._to_body = R.path_to_body(roll, pitch)
         self._feet_z = {i: float(legs[i].foot[2]) for i in support}
-        self._anchors = {i: self._anchors.get(i, self._to_body.T @ legs[i].foot) for i in support}
-        if self.leg_mode == 'decomposed':   # a leg being loaded joins where its foot has come to rest
-            for i in support:
-                if i in self._loading:
-                    self._anchors[i] = self._to_body.T @ legs[i].foot
+        following = self._loading if self.leg_mode == 'decomposed' else {}   # joins where its foot comes to rest
+        self._anchors = {i: self._to_body.T @ legs[i].foot if i in following or i not in self._anchors
+                         else self._anchors[i] for i in support}
         if self.mode in ('motion', 'walk'):
             c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
             for a in self._anchors.values():
