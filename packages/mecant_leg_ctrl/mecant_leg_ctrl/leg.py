@@ -111,6 +111,8 @@ class LegController:
         self.guard_gain = np.asarray(p['leg_control.friction_guard_gain'], float)
         self._slow_force: np.ndarray | None = None   # low-passed actuator force of the pressure feedback
         self.speed = np.asarray(p['leg_control.position_speed'], float)
+        self.braking = np.asarray(p['leg_control.position_braking'], float)
+        self._goal: np.ndarray | None = None      # the last goal of the position loop
         self.p = p
         self.controller = make_controller(p['leg_control.controller'], p)
         self.feedforward = make_feedforward(p)
@@ -178,11 +180,20 @@ class LegController:
         unloaded actuator at the reference speed (the valve's flow gain), so
         the P loop only corrects and can stay soft: a leg swinging its inertia
         on the oil spring of the rotary actuator (~1 Hz) rings at stiffer gains.
+
+        A reference that lags its goal (a swing turning its leg faster than
+        ``position_speed``) closes on it at most at ``position_braking``
+        (v <= sqrt(2 a lag) relative to the goal): the plain rate limit stops
+        it, and the feedforward with it, from full speed in one servo cycle,
+        and the leg's inertia rings on the oil as the foot comes down.
         """
         if self.target is None:
-            self.target = joints.copy()
-        step = np.clip(goal - self.target, -self.speed * self.dt, self.speed * self.dt)
-        self.target = self.target + step
+            self.target, self._goal = joints.copy(), None
+        lag = (goal if self._goal is None else self._goal) - self.target   # before the goal moved
+        closing = np.minimum(np.abs(lag), np.sqrt(2.0 * self.braking * np.abs(lag)) * self.dt)
+        step = goal - self.target - lag + np.sign(lag) * closing
+        step = np.clip(step, -self.speed * self.dt, self.speed * self.dt)
+        self._goal, self.target = goal.copy(), self.target + step
         rate = step / self.dt
         return gain * (self.target - joints) + damping * (rate - np.asarray(velocity, float)) + feedforward * rate
 

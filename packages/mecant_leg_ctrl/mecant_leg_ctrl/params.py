@@ -142,6 +142,8 @@ SCHEMA: dict[str, Spec] = {
     'leg_control.swing_gain': _l('position loop gain, position mode: swing, placement, baseline [V/m, V/m, V/rad]', 3,
                                  0.0, 1e4),
     'leg_control.position_speed': _l('rate limit of position references [m/s, m/s, rad/s]', 3, 0.0, 10.0),
+    'leg_control.position_braking': _l('deceleration of a lagging position reference closing on its goal '
+                                       '[m/s^2, m/s^2, rad/s^2]', 3, 0.01, 1e6),
     'body_control.period': _f('body force loop interval [s] (4.4)', 0.005, 0.5),
     'body_control.rule_period': _f('altitude/attitude rule interval [s] (4.1.3)', 0.01, 1.0),
     'body_control.stale_leg_timeout': _f('age after which a leg state is stale [s]', 0.01, 1.0),

@@ -113,6 +113,31 @@ def test_position_mode_is_rate_limited_from_where_the_leg_is(leg):
     assert u[1] == pytest.approx(P['leg_control.position_gain'][1] * P['leg_control.position_speed'][1] * DT)
 
 
+def test_a_lagging_reference_closes_on_its_goal_at_the_braking_deceleration():
+    """``position_braking``: the rotary reference runs at its rate limit, then decelerates
+    (v <= sqrt(2 a lag)) and comes to rest on the goal without passing it; the default (1000,
+    off) steps straight onto it at full rate, as the plain rate limit did."""
+    q = np.array([0.15, 0.1, np.pi / 2])
+    for braking, decelerates in ((1.0, True), (None, False)):
+        over = {} if braking is None else {'leg_control.position_braking': [1000.0, 1000.0, braking]}
+        leg = L.LegController(params.load(overrides=over), 1)
+        goal = q + np.array([0.0, 0.0, 0.31])
+        targets = []
+        for k in range(80):
+            leg._position_loop(q, goal, np.zeros(3), np.zeros(3), np.zeros(3))
+            targets.append(leg.target[2])
+        rates = np.diff([q[2], *targets]) / DT
+        assert rates.max() <= P['leg_control.position_speed'][2] + 1e-9
+        assert max(targets) <= goal[2] + 1e-12 and targets[-1] == pytest.approx(goal[2])
+        last = rates[rates > 1e-9][-1]
+        if decelerates:   # the last steps slow down: at most sqrt(2 a lag) on the lag they start from
+            lag = goal[2] - np.array([q[2], *targets[:-1]])
+            assert np.all(rates <= np.sqrt(2.0 * braking * np.maximum(lag, 0.0)) + 1e-9)
+            assert last < 0.3 * P['leg_control.position_speed'][2]
+        else:
+            assert last > 0.5 * P['leg_control.position_speed'][2]
+
+
 def test_decomposed_mode_force_controls_vertical_and_positions_horizontal(leg):
     q = np.array([0.15, 0.1, np.pi / 2])
     goal = leg.hip + K.forward(q + np.array([0.02, 0.0, 0.0]))
