@@ -61,7 +61,7 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
 
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
 def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.27 here).
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.33 here).
     Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results)."""
     forces = []
     walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)

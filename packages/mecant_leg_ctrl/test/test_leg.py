@@ -123,7 +123,7 @@ def test_a_lagging_reference_closes_on_its_goal_at_the_braking_deceleration():
         leg = L.LegController(params.load(overrides=over), 1)
         goal = q + np.array([0.0, 0.0, 0.31])
         targets = []
-        for k in range(80):
+        for _ in range(80):
             leg._position_loop(q, goal, np.zeros(3), np.zeros(3), np.zeros(3))
             targets.append(leg.target[2])
         rates = np.diff([q[2], *targets]) / DT
