@@ -189,10 +189,10 @@ class LegController:
         """
         if self.target is None:
             self.target, self._goal = joints.copy(), None
-        lag = (goal if self._goal is None else self._goal) - self.target   # before the goal moved
-        closing = np.minimum(np.abs(lag), np.sqrt(2.0 * self.braking * np.abs(lag)) * self.dt)
-        step = goal - self.target - lag + np.sign(lag) * closing
-        step = np.clip(step, -self.speed * self.dt, self.speed * self.dt)
+        previous = goal if self._goal is None else self._goal
+        lag = previous - self.target
+        closing = np.sign(lag) * np.minimum(np.abs(lag), np.sqrt(2.0 * self.braking * np.abs(lag)) * self.dt)
+        step = np.clip(goal - previous + closing, -self.speed * self.dt, self.speed * self.dt)
         self._goal, self.target = goal.copy(), self.target + step
         rate = step / self.dt
         return gain * (self.target - joints) + damping * (rate - np.asarray(velocity, float)) + feedforward * rate
