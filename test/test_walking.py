@@ -5,13 +5,14 @@ import pytest
 from mecant_body_ctrl.controller import Operator
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
-from mecant_bringup.offline import OLD_SWING, OfflineMachine, swing_transfer
+from mecant_bringup.offline import OfflineMachine
 from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
 
-def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None, forces=None):
-    """Walk offline; ``forces`` (a list) collects (t, true foot forces) when given."""
+def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None, forces=None, feet=None):
+    """Walk offline; ``forces`` (a list) collects (t, true foot forces), ``feet`` (t, true foot positions,
+    true foot forces) when given."""
     p = params.load(overrides={'body_control.leg_mode': scheme, **(overrides or {})})
     m = OfflineMachine(p, scenario)
     m.body.set_mode('walk')
@@ -24,6 +25,8 @@ def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None
         steps.update(m.body.gait.swings)
         if forces is not None:
             forces.append((t, tr.foot_force.copy()))
+        if feet is not None:
+            feet.append((t, tr.foot_position.copy(), tr.foot_force.copy()))
     try:
         m.run(seconds, each)
     finally:
@@ -61,7 +64,7 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
 
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
 def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.33 here).
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.23 here).
     Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results)."""
     forces = []
     walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
@@ -88,11 +91,27 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
         assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
 
 
-@pytest.mark.parametrize('leg', [3, 5])
-def test_a_swinging_leg_comes_to_rest_before_the_gait_sets_it_down(leg):
-    """A 0.45 m transfer in the gait's transfer time (0.72 s): 0.1-0.4 s later (the touch-down) the foot is within
-    6 cm of its goal and moves less than half as fast over the ground as with the old servo."""
-    new = swing_transfer(params.load(), leg, 0.45)
-    old = swing_transfer(params.load(overrides=OLD_SWING), leg, 0.45)
-    assert new['error'] < 0.06 and new['residual_speed'] < 0.45, new
-    assert new['residual_speed'] < 0.5 * old['residual_speed'], (new, old)
+def touchdown_speeds(feet) -> np.ndarray:
+    """Horizontal speed [m/s] over the ground of each foot as it touches down after 0.2 s or more in the air
+    (``walk``'s ``feet``)."""
+    t = np.array([r[0] for r in feet])
+    v = np.linalg.norm(np.gradient(np.array([r[1][:, :2] for r in feet]), t, axis=0), axis=2)
+    fn = np.array([r[2][:, 2] for r in feet])
+    out = []
+    for k in range(6):
+        air = 0.0
+        for j in range(1, len(t)):
+            if fn[j, k] > 0.0 and air >= 0.2:
+                out.append(v[j, k])
+            air = air + t[j] - t[j - 1] if fn[j, k] <= 0.0 else 0.0
+    return np.array(out)
+
+
+def test_swinging_feet_meet_the_ground_slowly():
+    """The swing servo (speed feedforward, transient pressure feedback, no speed-error damping) sets
+    walk_soft's feet down at 0.075 m/s on average, 0.13 at most. With 10 V/(rad/s) of damping the rotary
+    braked at full valve where its rate-limited reference stopped, and sprang back off its oil: 0.11, 0.25."""
+    feet = []
+    walk('support', 20.0, scenario='soft_path', speed=0.1, feet=feet)
+    v = touchdown_speeds(feet)
+    assert len(v) >= 10 and v.mean() < 0.1 and v.max() < 0.2, v

@@ -112,7 +112,11 @@
                                    # air reads at most 213 N
       position_gain: [20.0, 100.0, 4.0]    # [V/m, V/m, V/rad] position loops of decomposed support and of a leg holding (IDLE). est.: radial and rotary soft enough not to make the body sway (40 ms servo)
       position_damping: [70.0, 0.0, 10.0]  # [V/(m/s), V/(m/s), V/(rad/s)] piston-speed damping of the decomposed (6.2) position loops: without it the body swings on the decomposed legs (0.5 Hz, +-0.5 m). est.: rotary 60 limit-cycles its ~1 Hz oil mode, 5 or 15 raised the slip; radial 100 alternated its valve every servo cycle (+-1 V, the foot's thrust +-50 N about its mean: decomposed max F_t/F_n over eight 60 s offline seeds, flat 0.41 -> 0.31, soft 0.37 -> 0.34), 200 chattered it outright
-      swing_damping: [0.0, 0.0, 10.0]      # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.
+      swing_damping: [0.0, 0.0, 0.0]       # [V/(m/s), V/(m/s), V/(rad/s)] position mode: speed error damping. est.: none; the
+                                           # pressure feedback below damps. At 10 the rotary reference's stop at the end of a
+                                           # transfer the actuator lags (5 V, ~0.7 rad/s against the reference's 1) braked at -5 V,
+                                           # and the leg sprang back off its oil as it landed: walk_soft max F_t/F_n with full
+                                           # force control 0.23-0.40 -> 0.17-0.19 (graph, seeds 0-3), walk_flat faster
       swing_gain: [40.0, 100.0, 4.0]       # [V/m, V/m, V/rad] position mode (swing, placement, the baseline). est.: the rotary
                                            # soft (its feedforward moves it): a leg on the rotary's oil spring rings at ~1 Hz
       position_feedforward: [0.0, 0.0, 3.5]   # [V/(m/s), V/(m/s), V/(rad/s)] position loops (position mode, decomposed): voltage per
