@@ -135,9 +135,9 @@
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
                                            # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
       position_braking: [1000.0, 1000.0, 1000.0]  # [m/s^2, m/s^2, rad/s^2] a reference lagging its goal closes on it at most
-                                           # this deceleration (LegController._position_loop); 1000: off. est.: 1.0 on the rotary
-                                           # halved walk_soft's max F_t/F_n with full force control (offline, eight 60 s seeds:
-                                           # 0.35 -> 0.18) but took walk_flat from 0.105 to 0.094-0.101 m/s (docs/WALKING.md)
+                                           # this deceleration (LegController._position_loop); 1000: off. est.: with the old swing
+                                           # damping 1.0 on the rotary halved walk_soft's max F_t/F_n but cost flat speed; without
+                                           # it, offline, no speed lost and flat 0.22-0.28 -> 0.17-0.24 (docs/WALKING.md, Known problems 1)
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
