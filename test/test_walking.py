@@ -64,7 +64,7 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
 
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
 def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.24 here).
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.23 here).
     Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results)."""
     forces = []
     walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
@@ -108,11 +108,10 @@ def touchdown_speeds(feet) -> np.ndarray:
 
 
 def test_swinging_feet_meet_the_ground_slowly():
-    """The swing servo (speed feedforward, transient pressure feedback, no speed-error damping, the
-    rotary reference braked) sets walk_soft's feet down at 0.05 m/s on average, 0.10 at most. With
-    10 V/(rad/s) of damping the rotary braked at full valve where its reference stopped, and sprang
-    back off its oil: 0.11 and 0.25 without the reference braking, 0.06 and 0.20 with it."""
+    """The swing servo (speed feedforward, transient pressure feedback, no speed-error damping) sets
+    walk_soft's feet down at 0.075 m/s on average, 0.13 at most. With 10 V/(rad/s) of damping the rotary
+    braked at full valve where its rate-limited reference stopped, and sprang back off its oil: 0.11, 0.25."""
     feet = []
     walk('support', 20.0, scenario='soft_path', speed=0.1, feet=feet)
     v = touchdown_speeds(feet)
-    assert len(v) >= 10 and v.mean() < 0.08 and v.max() < 0.16, v
+    assert len(v) >= 10 and v.mean() < 0.1 and v.max() < 0.2, v

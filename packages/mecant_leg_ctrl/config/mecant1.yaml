@@ -134,10 +134,10 @@
                                            # the radial rang (+-300 N lateral) after touch-downs on the graph's delays
       position_speed: [0.2, 0.2, 1.0]      # [m/s, m/s, rad/s] rate limit of position references (bumpless). est.: the rotary
                                            # valve's ~1 rad/s; a 0.45 m step of a middle foot turns its leg ~0.6 rad
-      position_braking: [1000.0, 1000.0, 1.0]  # [m/s^2, m/s^2, rad/s^2] a reference lagging its goal closes on it at most
-                                           # this deceleration (LegController._position_loop); 1000: off. est.: on the rotary, graph
-                                           # walk_soft decomposed max F_t/F_n 0.23-0.46 (two of eight over 0.4) -> 0.18-0.33 (eight
-                                           # seeds), flat speed kept (0.109-0.111 m/s); with the old swing damping it cost flat speed
+      position_braking: [1000.0, 1000.0, 1000.0]  # [m/s^2, m/s^2, rad/s^2] a reference lagging its goal closes on it at most
+                                           # this deceleration (LegController._position_loop); 1000: off. est.: with the old swing
+                                           # damping 1.0 on the rotary halved walk_soft's max F_t/F_n but cost flat speed; without
+                                           # it, offline, no speed lost and flat 0.22-0.28 -> 0.17-0.24 (docs/WALKING.md, Known problems 1)
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)

@@ -115,11 +115,12 @@ def test_position_mode_is_rate_limited_from_where_the_leg_is(leg):
 
 def test_a_lagging_reference_closes_on_its_goal_at_the_braking_deceleration():
     """``position_braking``: the rotary reference runs at its rate limit, then decelerates
-    (v <= sqrt(2 a lag)) and comes to rest on the goal without passing it; 1000 (off) steps
-    straight onto it at full rate, as the plain rate limit did."""
+    (v <= sqrt(2 a lag)) and comes to rest on the goal without passing it; the default (1000,
+    off) steps straight onto it at full rate, as the plain rate limit did."""
     q = np.array([0.15, 0.1, np.pi / 2])
-    for braking, decelerates in ((1.0, True), (1000.0, False)):
-        leg = L.LegController(params.load(overrides={'leg_control.position_braking': [1000.0, 1000.0, braking]}), 1)
+    for braking, decelerates in ((1.0, True), (None, False)):
+        over = {} if braking is None else {'leg_control.position_braking': [1000.0, 1000.0, braking]}
+        leg = L.LegController(params.load(overrides=over), 1)
         goal = q + np.array([0.0, 0.0, 0.31])
         targets = []
         for _ in range(80):
@@ -215,7 +216,7 @@ def test_unknown_leg_id_is_refused():
 
 def test_position_mode_feeds_the_reference_speed_forward(leg):
     q = np.array([0.15, 0.1, np.pi / 2])
-    step = -0.003                                             # [rad] within one rate-limited, braked step
+    step = -0.005                                             # [rad] within one rate-limited step
     goal = leg.hip + K.forward(q + np.array([0.0, 0.0, step]))
     cmd = L.Command(0.0, 1, L.MODE_POSITION, position=goal)
     u, _ = leg.step(0.0, reading(0.0, joints=q, force=(0.0, 0.0, 0.0)), cmd)
