@@ -137,7 +137,8 @@
       position_braking: [1000.0, 1000.0, 1000.0]  # [m/s^2, m/s^2, rad/s^2] a reference lagging its goal closes on it at most
                                            # this deceleration (LegController._position_loop); 1000: off. est.: with the old swing
                                            # damping 1.0 on the rotary halved walk_soft's max F_t/F_n but cost flat speed; without
-                                           # it, offline, no speed lost and flat 0.22-0.28 -> 0.17-0.24 (docs/WALKING.md, Known problems 1)
+                                           # it no speed lost; graph walk_soft decomposed 0.23-0.46 -> 0.18-0.33 (eight seeds), but
+                                           # two belly contacts in one comparison run (docs/WALKING.md, Known problems 1)
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
