@@ -92,18 +92,15 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
 
 
 def touchdown_speeds(feet) -> np.ndarray:
-    """Horizontal speed [m/s] over the ground of each foot as it touches down after 0.2 s or more in the air
-    (``walk``'s ``feet``)."""
+    """Horizontal speed [m/s] over the ground of each foot as it touches down (the analysis's ground
+    contact) after more than 0.2 s in the air (``walk``'s ``feet``)."""
     t = np.array([r[0] for r in feet])
-    v = np.linalg.norm(np.gradient(np.array([r[1][:, :2] for r in feet]), t, axis=0), axis=2)
-    fn = np.array([r[2][:, 2] for r in feet])
+    v = np.linalg.norm(np.gradient(np.array([r[1][:, :2] for r in feet]), t, axis=0), axis=2).T
+    on = A._time_on_ground(t, np.array([r[2][:, 2] for r in feet]).T) >= 0.0
     out = []
     for k in range(6):
-        air = 0.0
-        for j in range(1, len(t)):
-            if fn[j, k] > 0.0 and air >= 0.2:
-                out.append(v[j, k])
-            air = air + t[j] - t[j - 1] if fn[j, k] <= 0.0 else 0.0
+        down = np.flatnonzero(on[k])
+        out += [v[k, j] for before, j in zip(down[:-1], down[1:]) if t[j] - t[before] > 0.2]
     return np.array(out)
 
 
