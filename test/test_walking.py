@@ -62,13 +62,25 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
     assert ratios['guard'] < 0.4 and ratios['guard'] < 0.7 * ratios['none'], ratios
 
 
+SOFT_LOWEST = 0.53   # [m] walk_soft's first 20 s: the body origin at its lowest over the undisturbed surface
+
+
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
-def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.16 and 0.23 here).
-    Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results)."""
+def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target_and_the_body_above_the_surface(scheme):
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.17 and 0.21 here).
+    Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results).
+    The altitude is held over the surface, not over the sunken feet: lowest 0.545 and 0.537 m here."""
     forces = []
-    walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
+    r, _, _ = walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
     assert max_slip(forces) < 0.4
+    assert r[:, 1].min() > SOFT_LOWEST
+
+
+def test_without_the_sinkage_the_body_goes_down_with_its_feet():
+    """What the test above guards against: over the feet as they are (4.1.3) the body comes down
+    with them as they sink into the bog patches (lowest 0.51 m here)."""
+    r, _, _ = walk('support', 20.0, scenario='soft_path', speed=0.1, overrides={'body_control.sinkage_limit': 0.0})
+    assert r[:, 1].min() < SOFT_LOWEST - 0.015
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):

@@ -179,6 +179,10 @@
       attitude_stiffness: [150000.0, 80000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
                                   # pitch softer: 150 000 on I_yy = 824 kg m^2 is a 2.1 Hz mode the force loops' lag
                                   # turned into a +-2 deg limit cycle while walking (rear feet lost contact)
+      sinkage_limit: 0.3          # [m] the force schemes hold the altitude over the surface where the feet landed,
+                                  # not over the feet sunk since (body_ctrl sinkage.py); at most this per foot.
+                                  # 0 = over the feet (4.1.3): on walk_soft the body went down with them
+      sinkage_deadband: 0.03       # [m] ... less this: on walk_flat the estimate read up to 0.017 (attitude lag, load noise)
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)

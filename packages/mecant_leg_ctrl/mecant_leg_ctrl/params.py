@@ -171,6 +171,9 @@ SCHEMA: dict[str, Spec] = {
                                           read_only=False),
     'body_control.attitude_stiffness': _l('roll, pitch error stiffness added to the rule torques [N m/rad]', 2, 0.0,
                                           1e7, read_only=False),
+    'body_control.sinkage_limit': _f('most sinkage of one supporting foot the altitude counts [m] (soft soil); '
+                                     '0 = altitude over the feet as they are (4.1.3)', 0.0, 0.5),
+    'body_control.sinkage_deadband': _f('sinkage estimate not counted: what it reads on rigid ground [m]', 0.0, 0.2),
     'body_control.support_ramp_time': _f('unloading ramp of a leg leaving the support [s] (4.4)', 0.0, 5.0),
     'body_control.lift_height': _f('height a lifted leg is raised above where it left the ground [m]', 0.0, 0.5),
     'body_control.attitude_fusion_time': _f('gyro/inclinometer fusion time constant [s]; 0 = inclinometer only',
