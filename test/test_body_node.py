@@ -61,6 +61,8 @@ def test_commands_carry_the_weight_and_wrench_is_published(rig):
     total = sum(c.force.z for c in got['cmd'].values())
     assert total == pytest.approx(1223 * 9.81, rel=0.02)
     assert got['wrench'][-1].wrench.force.z == pytest.approx(1223 * 9.81, rel=0.02)
+    values = {v.key: v.value for v in got['diag'][-1].status[0].values}
+    assert values['sinkage_mm'] == '1: 0, 2: 0, 3: 0, 4: 0, 5: 0, 6: 0'   # feet standing still
 
 
 def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):

@@ -3,8 +3,8 @@
 The altitude of 4.1.3 is measured over the supporting feet. On plastic
 soil those feet sink, so a body held at its altitude over them goes down
 with them: along ``walk_soft``'s bog patches the body origin came within
-0.03 m of its lying altitude (a belly contact) when two sunken feet carried
-it at once. Gorinevsky & Shneider (1990, thesis 1.1) added "noticed
+0.03 m of its lying altitude (a belly contact) when three sunken feet
+carried it at once. Gorinevsky & Shneider (1990, thesis 1.1) added "noticed
 sinkages" to the nominal leg positions; this module notices them.
 
 Plastic soil yields only under a load larger than any it has carried (the

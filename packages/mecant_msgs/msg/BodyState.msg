@@ -11,7 +11,7 @@ uint8 RULE_BRAKING=2            # braking force active
 
 std_msgs/Header header          # frame_id = "base_link"
 uint8 mode                      # MODE_*
-float64 altitude                # estimated altitude above the support plane [m]
+float64 altitude                # estimated altitude above the support plane (feet plus their noticed sinkage) [m]
 float64 altitude_reference      # [m]
 float64 roll                    # filtered attitude about x [rad]
 float64 pitch                   # filtered attitude about y [rad]
