@@ -148,6 +148,7 @@ class BodyController:
         self.lifted: dict[int, np.ndarray | None] = {}    # leg -> foot target in the air (None: not yet captured)
         self._unloading: dict[int, float] = {}             # leg -> time its unloading ramp started (4.4)
         self._loading: dict[int, float] = {}               # leg -> time it landed: loading ramp (4.4)
+        self._landed: dict[int, float] = {}                # leg -> time it landed, for one ramp time
         self._landing_force: dict[int, float] = {}         # leg -> vertical force it carried as it landed [N]
         self._support_before: set[int] | None = None
         self._supported_at: dict[int, float] = {}            # leg -> last time it was in the support
@@ -238,10 +239,11 @@ class BodyController:
             if (self._support_before is not None and i not in self._support_before and i not in self.lifted
                     and t - self._supported_at.get(i, -math.inf) > ramp):
                 if i not in self._loading:
-                    self._loading[i] = t
+                    self._loading[i] = self._landed[i] = t
                     self._landing_force[i] = float(legs[i].force[2])
             self._supported_at[i] = t
         self._loading = {i: s for i, s in self._loading.items() if i in out and t - s < ramp - 1e-9}
+        self._landed = {i: s for i, s in self._landed.items() if i in out and t - s < ramp - 1e-9}
         self._support_before = set(out)
         return sorted(out)
 
@@ -652,7 +654,7 @@ class BodyController:
         self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
         self._to_body = R.path_to_body(roll, pitch)
         self._feet_z = {i: float(legs[i].foot[2]) for i in support}
-        following = self._loading if self.leg_mode == 'decomposed' else {}   # joins where its foot comes to rest
+        following = self._force_held() if self.leg_mode == 'decomposed' else set()   # joins where its foot comes to rest
         self._anchors = {i: self._to_body.T @ legs[i].foot if i in following or i not in self._anchors
                          else self._anchors[i] for i in support}
         if self.mode in ('motion', 'walk'):
@@ -678,6 +680,11 @@ class BodyController:
         """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""
         return np.array([self._thrust.get(i, np.zeros(2)) for i in legs]).reshape(len(legs), 2)
 
+    def _force_held(self) -> set[int]:
+        """Decomposed legs under force control: loading (4.4), and for a whole ramp time after landing
+        even when the touch-down force let the ramp start near its end."""
+        return set(self._loading) | set(self._landed)
+
     def foot_targets(self) -> dict[int, np.ndarray]:
         """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.
 
@@ -694,7 +701,7 @@ class BodyController:
         """
         out = {}
         for i, a in self._anchors.items():
-            if self.leg_mode == 'decomposed' and i in self._loading:
+            if self.leg_mode == 'decomposed' and i in self._force_held():
                 continue
             target = self._to_body @ a
             target[2] = -self.altitude_ref if self.leg_mode == 'position' else self._feet_z[i]

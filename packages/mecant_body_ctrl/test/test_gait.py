@@ -135,10 +135,12 @@ def test_a_landed_leg_is_loaded_from_the_force_it_already_carries(carried):
     assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
 
 
-def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_foot_came_to_rest():
+@pytest.mark.parametrize('landing_force', [200.0, 2500.0])
+def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_foot_came_to_rest(landing_force):
     """Decomposed (6.2) with 4.4's loading ramp: the landed leg sheds its thrust while its normal
     force builds (no position loop bracing a foot the soil does not yet hold), then holds its
-    foot's place."""
+    foot's place. A leg that lands carrying its whole share already (its ramp starts at the end,
+    ``_start_loading``) is still held under force control for a ramp time."""
     c = BodyController({**P, 'body_control.leg_mode': 'decomposed'})
     ramp, t = P['body_control.support_ramp_time'], 0.0
     legs = legs_at(CENTRES, t)
@@ -154,7 +156,7 @@ def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_
         t += 0.033
         foot += [0.003, 0.0, 0.0]
         legs = legs_at(CENTRES, t)
-        legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t, force=np.array([150.0, -80.0, 200.0]))
+        legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t, force=np.array([150.0, -80.0, landing_force]))
         out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
         mode, force, _ = leg_commands(out, c.leg_mode, 500.0)[3]
         assert mode == MODE_SUPPORT and force[:2] == pytest.approx([0.0, 0.0]) and force[2] > 0.0
