@@ -691,7 +691,10 @@ class BodyController:
         Decomposed: the anchor's place at the foot's present height (only the
         horizontal actuators follow it). A leg in its loading ramp (4.4) has
         none: it is force-controlled with no horizontal force, and its anchor
-        follows the foot until the ramp ends. Held at the place where it
+        follows the foot until the ramp ends, and for a whole ramp time after
+        the landing even when the touch-down force let the ramp end sooner
+        (``_force_held``; graph walk_soft seeds 0-7: 0.21-0.35 -> 0.18-0.29).
+        Held at the place where it
         joined, its position loops braced a foot still moving from the swing
         against soil that did not yet carry it (max F_t/F_n, 60 s graph runs:
         walk_soft seeds 0-7 median 0.365 -> 0.34, walk_hole seeds 0-3 median
