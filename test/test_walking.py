@@ -67,9 +67,9 @@ SOFT_LOWEST = 0.53   # [m] walk_soft's first 20 s: the body origin at its lowest
 
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
 def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target_and_the_body_above_the_surface(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.17 and 0.21 here).
+    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.17 and 0.24 here).
     Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results).
-    The altitude is held over the surface, not over the sunken feet: lowest 0.545 and 0.537 m here."""
+    The altitude is held over the surface, not over the sunken feet: lowest 0.545 and 0.539 m here."""
     forces = []
     r, _, _ = walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
     assert max_slip(forces) < 0.4

@@ -694,13 +694,13 @@ class BodyController:
         follows the foot until the ramp ends, and for a whole ramp time after
         the landing even when the touch-down force let the ramp end sooner
         (``_force_held``; graph walk_soft seeds 0-7: 0.21-0.35 -> 0.18-0.29).
-        Held at the place where it
-        joined, its position loops braced a foot still moving from the swing
-        against soil that did not yet carry it (max F_t/F_n, 60 s graph runs:
-        walk_soft seeds 0-7 median 0.365 -> 0.34, walk_hole seeds 0-3 median
-        0.62 -> 0.31; offline walk_soft seeds 0-3 mean 0.38 -> 0.33). The baseline holds
-        every foot at the altitude reference below the body, as the machine
-        stood before force control: no force feedback at all.
+        Held at the place where it joined, its position loops braced a foot
+        still moving from the swing against soil that did not yet carry it
+        (max F_t/F_n, 60 s graph runs: walk_soft seeds 0-7 median 0.365 ->
+        0.34, walk_hole seeds 0-3 median 0.62 -> 0.31; offline walk_soft
+        seeds 0-3 mean 0.38 -> 0.33). The baseline holds every foot at the
+        altitude reference below the body, as the machine stood before force
+        control: no force feedback at all.
         """
         out = {}
         for i, a in self._anchors.items():

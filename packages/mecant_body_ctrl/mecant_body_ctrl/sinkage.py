@@ -28,9 +28,9 @@ class SinkageEstimator:
 
     ``limit``: the most that is counted for one foot [m]; ``deadband``: what
     the estimate reads on rigid ground (attitude filter lag, load noise) and
-    is not counted [m]; ``margin``: a foot
-    counts as loaded past its peak when its load exceeds it by this much [N]
-    (the load estimate is noisy: a steady load's noise is not a yield).
+    is not counted [m]; ``margin``: a foot counts as loaded past its peak
+    when its load exceeds it by this much [N] (the load estimate is noisy: a
+    steady load's noise is not a yield).
     """
 
     def __init__(self, limit: float, deadband: float = 0.0, margin: float = 50.0):
@@ -39,7 +39,6 @@ class SinkageEstimator:
         self.margin = float(margin)
         self.sinkage: dict[int, float] = {}
         self._z: dict[int, float] = {}
-        self._load: dict[int, float] = {}
         self._peak: dict[int, float] = {}
 
     def update(self, heights: dict[int, float], loads: dict[int, float]) -> dict[int, float]:
@@ -56,9 +55,5 @@ class SinkageEstimator:
                                                 0.0, self.limit))
         self.sinkage = {i: self.sinkage.get(i, 0.0) for i in heights}
         self._peak = {i: max(self._peak.get(i, 0.0), loads[i]) for i in heights}
-        self._z, self._load = dict(heights), dict(loads)
+        self._z = dict(heights)
         return {i: max(0.0, s - self.deadband) for i, s in self.sinkage.items()}
-
-    def reset(self) -> None:
-        """Forget every foot (the support was lost, or the soil is unknown again)."""
-        self.__init__(self.limit, self.deadband, self.margin)
