@@ -118,7 +118,7 @@ def touchdown_speeds(feet) -> np.ndarray:
 
 def test_swinging_feet_meet_the_ground_slowly():
     """The swing servo (speed feedforward, transient pressure feedback, no speed-error damping) sets
-    walk_soft's feet down at 0.075 m/s on average, 0.13 at most. With 10 V/(rad/s) of damping the rotary
+    walk_soft's feet down at 0.078 m/s on average, 0.13 at most. With 10 V/(rad/s) of damping the rotary
     braked at full valve where its rate-limited reference stopped, and sprang back off its oil: 0.11, 0.25."""
     feet = []
     walk('support', 20.0, scenario='soft_path', speed=0.1, feet=feet)
