@@ -272,20 +272,15 @@ class BodyController:
         self._n_rules = key
         return self._rules[key]
 
-    def altitude(self, feet: np.ndarray, roll: float, pitch: float, sunk=None) -> float:
-        """Height of the body origin over the supporting feet, in the path frame (4.1.3); with
-        their ``sunk`` depths [m], over the surface where they landed (soft soil)."""
-        path = feet @ R.path_to_body(roll, pitch)      # body -> path: multiply by R^T on the left
-        return float(-(path[:, 2] + (0.0 if sunk is None else np.asarray(sunk))).mean())
-
-    def _sunk(self, legs: dict[int, LegInput], support: list[int], roll: float, pitch: float) -> np.ndarray:
-        """Sinkage of each supporting foot (``sinkage``); none in the position baseline."""
-        path = np.array([legs[i].foot for i in support]) @ R.path_to_body(roll, pitch)
-        depth = self.sinkage.update({i: float(z) for i, z in zip(support, path[:, 2])},
-                                    {i: float(legs[i].force[2]) for i in support})
-        if self.leg_mode == 'position':
-            return np.zeros(len(support))
-        return np.array([depth[i] for i in support])
+    def altitude(self, feet: np.ndarray, support: list[int], loads: dict[int, float]) -> float:
+        """Height of the body origin over the supporting feet, in the path frame (4.1.3) of this
+        cycle's attitude (``_update_anchors``); in the force schemes over the surface where they
+        landed, each foot's noticed sinkage added (``sinkage``, soft soil)."""
+        z = (feet @ self._to_body)[:, 2]      # body -> path: multiply by R^T on the left
+        sunk = self.sinkage.update(dict(zip(support, z.tolist())), loads)
+        if self.leg_mode != 'position':
+            z = z + np.array([sunk[i] for i in support])
+        return float(-z.mean())
 
     def _distribute(self, feet, wrench, joints, thrust=None):
         """The chosen distribution; decomposed (6.2), the vertical forces for the measured thrusts."""
@@ -448,7 +443,7 @@ class BodyController:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
         feet = np.array([legs[i].foot for i in support])
         joints = np.array([legs[i].joints for i in support])
-        alt = self.altitude(feet, roll, pitch, self._sunk(legs, support, roll, pitch))
+        alt = self.altitude(feet, support, {i: float(legs[i].force[2]) for i in support})
         if support != self._alt_support:
             # The altitude is over the supporting feet: a new support set moves it at once. Its
             # rates restart here, and the spring's ramp starts from where the body is.
