@@ -67,8 +67,10 @@ def in_process(args):
 
         def tick():                                      # the physics stepper's timer is created later
             t0 = time.perf_counter()
-            orig_tick()
-            cpu['mecant_sim'] += time.perf_counter() - t0
+            try:
+                return orig_tick()
+            finally:
+                cpu['mecant_sim'] += time.perf_counter() - t0
         sim.tick = tick
         g.run(1.0)                                       # warm-up (JIT, discovery)
         for k in cpu:

@@ -163,7 +163,7 @@ def main() -> int:
                 bag = args.out / (f'{name}_{scheme}' if seed == seeds[0] else f'{name}_{scheme}_seed{seed}')
                 if bag.exists():
                     shutil.rmtree(bag)
-                wall, _ = record_run(run, bag, args.duration, seed=seed, overrides={'body_control.leg_mode': scheme})
+                wall, _, _ = record_run(run, bag, args.duration, seed=seed, overrides={'body_control.leg_mode': scheme})
                 s = A.read_bag(bag)
                 f = A.walk_figures(s, run.settle)
                 over_seeds.setdefault((name, scheme), []).append(f)

@@ -19,13 +19,10 @@ import pathlib
 import sys
 import time
 
-import rclpy
-
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
-from mecant_bringup.processes import start_graph, stop_graph
-from mecant_bringup.recorder import BagRecorder
-from mecant_bringup.runs import RunDriver, RunError, available_runs, load_run
+from mecant_bringup.processes import record_processes
+from mecant_bringup.runs import RunError, available_runs, load_run
 from mecant_leg_ctrl import params as P
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -39,44 +36,23 @@ def progress(t: float, total: float, width: int = 40) -> None:
     sys.stderr.flush()
 
 
-def in_process(run, args, bag: pathlib.Path) -> float:
-    wall, log = record_run(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
-                           real_time_factor=1.0 if args.realtime else 0.0,
-                           progress=lambda t: progress(t, args.duration))
+def in_process(run, args, bag: pathlib.Path) -> tuple[float, str]:
+    wall, log, digest = record_run(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
+                                   real_time_factor=1.0 if args.realtime else 0.0,
+                                   progress=lambda t: progress(t, args.duration))
     for line in log:
         print(f'  {line}')
-    return wall
+    return wall, digest
 
 
-def multi_process(run, args, bag: pathlib.Path) -> float:
+def multi_process(run, args, bag: pathlib.Path) -> tuple[float, str]:
     """One OS process per node on an isolated DDS domain; this process drives and records."""
-    procs, _ = start_graph(run.scenario, args.duration + 0.5, seed=args.seed,
-                           real_time_factor=1.0 if args.realtime else 0.0, gui=args.gui, overrides=args.set)
-    rclpy.init()
-    from rclpy.node import Node
-    from rclpy.parameter import Parameter
-    from mecant_leg_ctrl.node import make_executor
-    node = Node('run_driver', parameter_overrides=[Parameter('use_sim_time', value=True)])
-    ex = make_executor(node)     # not the EventsExecutor: it busy-spins under sim time and starves the graph
-    ex.add_node(node)
-    driver = RunDriver(node, run)
-    recorder = BagRecorder(node, bag)
-    node.create_timer(0.01, lambda: (driver.tick(now(node)), progress(now(node), args.duration)))
-    start = time.monotonic()
-    try:
-        while now(node) < args.duration and procs['sim'].poll() is None:
-            ex.spin_once(timeout_sec=0.1)
-    finally:
-        wall = time.monotonic() - start
-        recorder.close()
-        stop_graph(procs)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return wall
-
-
-def now(node) -> float:
-    return node.get_clock().now().nanoseconds * 1e-9
+    wall, log, digest = record_processes(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
+                                         real_time_factor=1.0 if args.realtime else 0.0,
+                                         progress=lambda t: progress(t, args.duration))
+    for line in log:
+        print(f'  {line}')
+    return wall, digest
 
 
 def main() -> int:
@@ -112,10 +88,11 @@ def main() -> int:
     bag.parent.mkdir(parents=True, exist_ok=True)
     print(f'run {run.name!r}: {run.description}\n  scenario {run.scenario!r}, {args.duration:g} s, '
           f'{"one process per node" if args.processes else "one process"}, bag {bag}')
-    wall = (multi_process if args.processes else in_process)(run, args, bag)
+    wall, digest = (multi_process if args.processes else in_process)(run, args, bag)
     if sys.stderr.isatty():
         sys.stderr.write('\n')
     print(f'  {args.duration:g} s simulated in {wall:.1f} s wall (real-time factor {args.duration / wall:.2f})')
+    print(f'  truth digest {digest} (seed {args.seed})')
     series = A.read_bag(bag)
     results = A.evaluate(series, run.metrics, run.settle)
     print(f'  {"metric":22s} {"value":>10s} {"limit":>8s}  result')

@@ -50,24 +50,11 @@ def current(p: dict) -> dict:
 
 
 def play(p: dict, run) -> dict:
-    """Run ``run`` offline (events applied directly) and evaluate its metrics."""
-    m = OfflineMachine(p, run.scenario)
-    events = list(run.events)
+    """Run ``run`` offline (the graph's computation) and evaluate its metrics."""
+    m = OfflineMachine(p, run.scenario, run=run)
     rec, refs = [], []
 
     def each(t):
-        while events and events[0]['t'] <= t + 1e-9:
-            e = events.pop(0)
-            if 'altitude' in e:
-                m.body.set_altitude(e['altitude'])
-            elif 'mode' in e:
-                m.body.set_mode(e['mode'])
-            elif 'push' in e:
-                m.sim.apply_push(e['push']['force'], e['push'].get('offset', [0, 0, 0]), e['push']['duration'])
-            elif 'release_support' in e:
-                m.sim.release_support(e['release_support'])
-            elif 'soil' in e:
-                m.sim.set_soil(e['soil']['patch'], e['soil']['value'])
         tr = m.sim.truth()
         rec.append((t, tr.altitude, tr.roll, tr.pitch, *tr.position[:2]))
         refs.append(m.body.altitude_ref)

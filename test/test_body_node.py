@@ -75,8 +75,10 @@ def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
     run(graph, feed, 0.2, skip=(3,), bad_id=6)
     # commands computed before the clear may still be in the executor's queue under load: skip them
     fresh = {i: c for i, c in got['cmd'].items() if c.header.stamp.sec + c.header.stamp.nanosec * 1e-9 > cleared}
-    assert 3 not in fresh and 6 not in fresh and fresh
-    total = sum(c.force.z for c in fresh.values())
+    assert fresh[3].mode == fresh[6].mode == LegCommand.MODE_IDLE        # out of the support: told to hold
+    carrying = {i: c for i, c in fresh.items() if c.mode != LegCommand.MODE_IDLE}
+    assert set(carrying) == {1, 2, 4, 5}
+    total = sum(c.force.z for c in carrying.values())
     assert total == pytest.approx(1223 * 9.81, rel=0.02)
     assert any('leg_id 9' in s.message for d in got['diag'] for s in d.status)
 

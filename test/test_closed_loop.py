@@ -4,7 +4,7 @@ import numpy as np
 from mecant_bringup import analysis as A
 from mecant_bringup.graph import MachineGraph
 from mecant_bringup.recorder import BagRecorder
-from mecant_bringup.runs import RunDriver, load_run
+from mecant_bringup.runs import load_run
 from mecant_leg_ctrl import params
 
 P = params.load()
@@ -14,13 +14,12 @@ SHARE = P['machine.mass'] * P['machine.gravity'] / 6
 def run_and_record(name, tmp_path, duration=None):
     run = load_run(name)
     bag = tmp_path / name
-    with MachineGraph(run.scenario, domain_id=None) as g:
-        helper = g.helper('driver')
-        driver = RunDriver(helper, run)
-        rec = BagRecorder(helper, bag)
-        g.run(duration or run.duration, on_tick=driver.tick, tick_period=0.01)
+    with MachineGraph(run=run) as g:
+        rec = BagRecorder(g.helper('recorder'), bag)
+        g.run(duration or run.duration)
         rec.close()
-    return run, A.read_bag(bag), driver.log
+        log = g.driver.log
+    return run, A.read_bag(bag), log
 
 
 def test_soft_soil_stand_keeps_level_while_a_foot_sinks(tmp_path):
@@ -75,11 +74,6 @@ def _altitude_attitude_failures(tmp_path) -> list[str]:
 
 
 def test_altitude_attitude_recovers_five_degrees_and_follows_the_altitude_steps(tmp_path):
-    """Issue 6's Figs. 80-83 run. The in-process graph is not bit-for-bit repeatable (the
-    executor's order within one instant, docs/CLOSED_LOOP.md): before the lockstep stopped at
-    each servo's due instant, about one full-suite run in three missed the 1 s recovery; after a
-    miss the run is repeated and must meet every check."""
-    first = _altitude_attitude_failures(tmp_path / 'first')
-    if first:
-        again = _altitude_attitude_failures(tmp_path / 'again')
-        assert not again, f'first run: {first}; again: {again}'
+    """The Figs. 80-83 run: every check met."""
+    failures = _altitude_attitude_failures(tmp_path)
+    assert not failures, failures

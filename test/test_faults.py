@@ -14,7 +14,7 @@ from sensor_msgs.msg import Joy
 
 def leg(i):
     return [sys.executable, '-m', 'mecant_leg_ctrl.node', '--ros-args', '-p', f'leg_id:={i}',
-            '-p', 'use_sim_time:=true']
+            '-p', 'use_sim_time:=true', '-p', 'lockstep:=true']
 
 
 @pytest.fixture
@@ -22,7 +22,8 @@ def machine(processes):
     """Six legs, the body and the simulator (forklift scenario, real time) as eight processes."""
     for i in range(1, 7):
         processes.start(f'leg_{i}', leg(i))
-    processes.start('body', [sys.executable, '-m', 'mecant_body_ctrl.node', '--ros-args', '-p', 'use_sim_time:=true'])
+    processes.start('body', [sys.executable, '-m', 'mecant_body_ctrl.node', '--ros-args', '-p', 'use_sim_time:=true',
+                             '-p', 'lockstep:=true'])
     time.sleep(3.0)
     processes.start('sim', [sys.executable, '-m', 'mecant_sim.node', '--ros-args', '-p', 'scenario:=forklift',
                             '-p', 'lockstep:=true', '-p', 'real_time_factor:=1.0', '-p', 'sim.clock_period:=0.005'])

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_POSITION, MODE_SUPPORT, MODE_SWING
+from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_IDLE, MODE_POSITION, MODE_SUPPORT, MODE_SWING
 
 from . import distribution as D
 from . import feasibility as FZ
@@ -23,7 +23,7 @@ from . import reference as R
 from .sinkage import SinkageEstimator
 from .errors import InfeasibleDistribution
 
-__all__ = ['LegInput', 'Operator', 'BodyOutput', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
+__all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
 SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
@@ -101,6 +101,16 @@ def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[in
     for i in out.search:
         cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero)
     return cmds
+
+
+@dataclass
+class Cycle:
+    """What one cycle sends: a command for every leg (1..6), the output it came from (None when
+    the cycle held: ``problem`` says why)."""
+
+    commands: dict[int, tuple[int, np.ndarray, np.ndarray]]
+    out: BodyOutput | None = None
+    problem: str | None = None
 
 
 class BodyController:
@@ -198,7 +208,11 @@ class BodyController:
         ``feet`` (leg -> body-frame foot position) given, a centre of gravity
         less than ``distribution.stability_min_margin`` inside their polygon.
         """
-        legs = sorted({int(i) for i in legs})
+        asked = [int(i) for i in legs]
+        twice = sorted({i for i in asked if asked.count(i) > 1})
+        if twice:
+            raise ValueError(f'leg {twice[0]} named twice in {asked}')
+        legs = sorted(asked)
         bad = [i for i in legs if i not in range(1, 7)]
         if bad:
             raise ValueError(f'unknown leg id {bad[0]}; legs are 1..6')
@@ -318,6 +332,27 @@ class BodyController:
         return lim
 
     # --- the cycle -------------------------------------------------------------
+    def cycle(self, t: float, legs: dict[int, LegInput], attitude: tuple[float, float, np.ndarray] | None,
+              op: Operator) -> Cycle:
+        """One cycle as the graph runs it: :meth:`step` on fresh inputs, then every leg's command.
+
+        A leg the cycle does not command (not supporting, swinging or searching) is told to
+        hold where it is (``MODE_IDLE``). Without a fresh attitude (``attitude`` None), without
+        any leg state, or with an input :meth:`step` refuses (ValueError), every leg holds.
+        """
+        idle = (MODE_IDLE, np.zeros(3), np.zeros(3))
+        hold = {i: idle for i in range(1, 7)}
+        if attitude is None:
+            return Cycle(hold, problem='no fresh IMU: legs hold')
+        if not legs:
+            return Cycle(hold, problem='no leg state yet: legs hold')
+        try:
+            out = self.step(t, legs, attitude[0], attitude[1], attitude[2], op)
+        except ValueError as exc:
+            return Cycle(hold, problem=f'input refused: {exc}; legs hold')
+        commands = leg_commands(out, self.leg_mode, self.p['body_control.ground_search_force'])
+        return Cycle({i: commands.get(i, idle) for i in range(1, 7)}, out)
+
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
         if self.mode == 'walk':

@@ -10,33 +10,34 @@ Subscribes ``leg_N/state`` (N = 1..6), ``imu`` and ``joy``; publishes
 from __future__ import annotations
 
 import math
+import sys
+import time
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, Vector3, WrenchStamped
-from rclpy.executors import ExternalShutdownException
+from builtin_interfaces.msg import Time
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
-from mecant_leg_ctrl.node import make_executor
-from mecant_leg_ctrl.ros_params import declare_machine_parameters, validator
+from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
+from mecant_leg_ctrl.timing import NS, stamp_ns, to_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
-from .controller import METHODS, MODES, BodyController, LegInput, Operator, leg_commands
+from .controller import METHODS, MODES, BodyController, LegInput, Operator
 from .distribution import PLANES
+from .errors import RejectedInput
+from .inputs import JOY_TIMEOUT, attitude_from_quaternion, leg_input, operator_from_joy
+from .lockstep import BodyLockstep
 
 LEGS = range(1, 7)
-PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.', 'gait.')
-JOY_TIMEOUT = 0.5          # [s] no /joy for this long counts as dead-man released
-
-
-def _finite(*values) -> bool:
-    return all(math.isfinite(v) for v in values)
+PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.', 'gait.', 'transport.',
+            *LOCKSTEP_GRIDS)
 
 
 class BodyControllerNode(Node):
@@ -51,7 +52,16 @@ class BodyControllerNode(Node):
             ('axis_vy', 0, 'Joy axis for lateral velocity / utility u_y'),
             ('axis_wz', 3, 'Joy axis for yaw rate'),
             ('enable_button', 4, 'dead-man (enable) button'))}
+        read_only = lambda text: ParameterDescriptor(description=text, read_only=True)  # noqa: E731
+        self.lockstep = self.declare_parameter('lockstep', False, read_only(
+            'deterministic lockstep: run each cycle instant once its IMU sample and leg states have arrived '
+            '(mecant_leg_ctrl.timing), not on a timer')).value
+        operator = self.declare_parameter('lockstep_operator', False, read_only(
+            'lockstep: also wait for the scripted operator\'s /joy of each instant (the run driver)')).value
         self.core = BodyController(p)
+        self.schedule = BodyLockstep(p, operator)
+        self.timeout = p['transport.timeout']
+        self._wait_since: float | None = None
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.legs: dict[int, LegInput] = {}
@@ -59,22 +69,25 @@ class BodyControllerNode(Node):
         self.operator = Operator()
         self._last_joy = None
         self._bad_inputs: list[str] = []
-        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        reliable = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         for i in LEGS:
             self.create_subscription(LegState, f'leg_{i}/state', lambda m, i=i: self._on_leg(i, m), reliable)
         self.cmd_pubs = {i: self.create_publisher(LegCommand, f'leg_{i}/command', reliable) for i in LEGS}
-        self.create_subscription(Imu, 'imu', self._on_imu, qos_profile_sensor_data)
-        self.create_subscription(Joy, 'joy', self._on_joy, 10)
+        self.create_subscription(Imu, 'imu', self._on_imu, lockstep_qos() if self.lockstep else qos_profile_sensor_data)
+        self.create_subscription(Joy, 'joy', self._on_joy, lockstep_qos() if operator else 10)
         self.wrench_pub = self.create_publisher(WrenchStamped, 'body/wrench_reference', 10)
         self.dist_pub = self.create_publisher(ForceDistribution, 'body/distribution', 10)
-        self.state_pub = self.create_publisher(BodyState, 'body/state', 10)
+        self.state_pub = self.create_publisher(BodyState, 'body/state', lockstep_qos() if self.lockstep else 10)
         self.marker_pub = self.create_publisher(MarkerArray, 'body/force_markers', 1)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_service(SetBodyMode, 'body/set_mode', self._srv_mode)
         self.create_service(SetDistributionMethod, 'body/set_distribution_method', self._srv_method)
         self.create_service(SetAltitude, 'body/set_altitude', self._srv_altitude)
         self.create_service(LiftLegs, 'body/lift_legs', self._srv_lift)
-        self.create_timer(p['body_control.period'], self._tick)
+        if self.lockstep:
+            self.create_timer(0.1, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        else:
+            self.create_timer(p['body_control.period'], self._tick)
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -98,39 +111,46 @@ class BodyControllerNode(Node):
     def _on_leg(self, topic_id: int, m: LegState) -> None:
         if m.leg_id != topic_id:
             return self._reject(f'leg_{topic_id}/state carries leg_id {m.leg_id}: ignored')
-        foot = np.array([m.foot_position.x, m.foot_position.y, m.foot_position.z])
-        joints = np.asarray(m.joint_position, float)
-        if not _finite(*foot, *joints) or np.abs(foot).max() > 5.0:
-            return self._reject(f'leg_{topic_id}/state foot_position or joint_position not finite/plausible')
-        stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-        force = np.array([m.foot_force.x, m.foot_force.y, m.foot_force.z])
-        if not _finite(*force):
-            return self._reject(f'leg_{topic_id}/state foot_force not finite')
-        self.legs[topic_id] = LegInput(foot, joints, stamp, bool(m.contact), int(m.fault), force)
+        t = stamp_ns(m.header.stamp)
+        try:
+            leg = leg_input(topic_id, [m.foot_position.x, m.foot_position.y, m.foot_position.z], m.joint_position,
+                            to_s(t), m.contact, m.fault, [m.foot_force.x, m.foot_force.y, m.foot_force.z])
+        except RejectedInput as exc:
+            leg = None
+            self._reject(str(exc))
+        if self.lockstep:     # a refused state still marks its instant: the cycle goes on without it
+            self.schedule.put_leg(topic_id, t, leg)
+            return self._advance()
+        if leg is not None:
+            self.legs[topic_id] = leg
 
     def _on_imu(self, m: Imu) -> None:
-        q = m.orientation
-        if not _finite(q.x, q.y, q.z, q.w) or abs(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2 - 1.0) > 0.05:
-            return self._reject('imu orientation is not a finite unit quaternion')
-        roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x ** 2 + q.y ** 2))
-        pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
-        g = m.angular_velocity
-        if not _finite(g.x, g.y, g.z):
-            return self._reject('imu angular_velocity is not finite')
+        q, g = m.orientation, m.angular_velocity
+        try:
+            roll, pitch = attitude_from_quaternion(q.x, q.y, q.z, q.w)
+            if not all(math.isfinite(v) for v in (g.x, g.y, g.z)):
+                raise RejectedInput('imu angular_velocity is not finite')
+        except RejectedInput as exc:
+            return self._reject(str(exc))
+        if self.lockstep:
+            self.schedule.put_imu(stamp_ns(m.header.stamp), (roll, pitch, np.array([g.x, g.y, g.z])))
+            return self._advance()
         self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), self.now())
 
     def _on_joy(self, m: Joy) -> None:
-        jm = self.joy_map
-        need = max(jm['axis_vx'], jm['axis_vy'], jm['axis_wz'])
-        if len(m.axes) <= need or len(m.buttons) <= jm['enable_button']:
-            return self._reject(f'joy: needs {need + 1} axes and {jm["enable_button"] + 1} buttons')
-        axes = [max(-1.0, min(1.0, a)) if math.isfinite(a) else 0.0 for a in m.axes]
-        vmax, wmax = self.core.p['body_control.max_speed'], self.core.p['body_control.max_rate']
-        ux, uy = axes[jm['axis_vx']], axes[jm['axis_vy']]
-        self.operator = Operator(velocity=np.array([ux * vmax[0], uy * vmax[1], 0.0]),
-                                 rate=np.array([0.0, 0.0, axes[jm['axis_wz']] * wmax[2]]),
-                                 utility=(ux, uy), deadman=bool(m.buttons[jm['enable_button']]))
-        self._last_joy = self.now()
+        try:
+            op = operator_from_joy(list(m.axes), list(m.buttons), self.joy_map, self.core.p['body_control.max_speed'],
+                                   self.core.p['body_control.max_rate'])
+        except RejectedInput as exc:
+            op = None
+            self._reject(str(exc))
+        if self.lockstep:   # a scripted operator's stamp is its instant; a person's joystick acts on arrival
+            sch = self.schedule
+            sch.put_joy(stamp_ns(m.header.stamp) if sch.operator else sch.latest_imu, op)
+            return self._advance()
+        if op is not None:
+            self.operator = op
+            self._last_joy = self.now()
 
     # --- services ------------------------------------------------------------
     @staticmethod
@@ -176,23 +196,53 @@ class BodyControllerNode(Node):
         t = self.now()
         if self._last_joy is None or t - self._last_joy > JOY_TIMEOUT:
             self.operator.deadman = False
-        if self.attitude is None or t - self.attitude[3] > 0.2:
-            return self._diagnose(t, DiagnosticStatus.WARN, 'no fresh IMU: holding last commands', None)
-        roll, pitch, gyro, _ = self.attitude
-        try:
-            out = self.core.step(t, self.legs, roll, pitch, gyro, self.operator)
-        except ValueError as exc:
-            return self._diagnose(t, DiagnosticStatus.ERROR, f'input refused: {exc}; holding', None)
-        stamp = self.get_clock().now().to_msg()
-        for i, (mode, f, pos) in leg_commands(out, self.core.leg_mode,
-                                              self.core.p['body_control.ground_search_force']).items():
+        fresh = self.attitude is not None and t - self.attitude[3] <= 0.2
+        self._cycle(t, self.legs, self.attitude[:3] if fresh else None, self.operator, self.get_clock().now().to_msg())
+
+    def _advance(self, give_up: bool = False) -> None:
+        """Lockstep: run every cycle instant whose inputs have arrived."""
+        while (ready := self.schedule.next(give_up)) is not None:
+            b, legs, attitude, operator = ready
+            self.legs, self.operator = legs, operator
+            self._cycle(to_s(b), legs, attitude, operator, Time(sec=b // NS, nanosec=b % NS))
+            self._wait_since, give_up = None, False
+
+    def _watchdog(self) -> None:
+        """Lockstep: a leg state or operator message missing for ``transport.timeout`` of wall time
+        is given up on (and said); the simulator's IMU sample is the time and is always waited for."""
+        who = self.schedule.waiting_for
+        if who is None or who[0] == 'sensor':
+            self._wait_since = None
+            return
+        now = time.monotonic()
+        heard = self.schedule.joy_through >= 0 if who[0] == 'operator' else who in self.schedule.inbox.boxes
+        patience = self.timeout if heard else 30.0       # a sender never heard may still be starting up
+        if self._wait_since is None:
+            self._wait_since = now
+        elif now - self._wait_since > patience:
+            name = 'the operator' if who[0] == 'operator' else f'leg {who[1]}'
+            self._reject(f'lockstep: nothing from {name} for {patience:g} s; going on without it')
+            self.schedule.inbox.absent.add(who)
+            self._advance(give_up=True)
+
+    def _cycle(self, t: float, legs, attitude, operator, stamp) -> None:
+        cycle = self.core.cycle(t, legs, attitude, operator)
+        for i, (mode, f, pos) in cycle.commands.items():
             cmd = LegCommand(leg_id=i, mode=mode, force=Vector3(x=float(f[0]), y=float(f[1]), z=float(f[2])),
                              position=Point(x=float(pos[0]), y=float(pos[1]), z=float(pos[2])))
             cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
             self.cmd_pubs[i].publish(cmd)
+        out = cycle.out
+        if out is None:
+            s = BodyState(mode=MODES.index(self.core.mode), altitude_reference=self.core.altitude_ref,
+                          deadman=operator.deadman)
+            s.header.stamp, s.header.frame_id = stamp, 'base_link'
+            self.state_pub.publish(s)
+            level = DiagnosticStatus.ERROR if cycle.problem.startswith('input refused') else DiagnosticStatus.WARN
+            return self._diagnose(level, cycle.problem, None, stamp)
         self._publish_outputs(stamp, out)
         level = DiagnosticStatus.OK if out.feasibility.feasible and not out.held else DiagnosticStatus.WARN
-        self._diagnose(t, level, '; '.join(out.messages) or 'ok', out)
+        self._diagnose(level, '; '.join(out.messages) or 'ok', out, stamp)
 
     def _publish_outputs(self, stamp, out) -> None:
         w = WrenchStamped()
@@ -241,9 +291,9 @@ class BodyControllerNode(Node):
         markers.markers.append(r)
         self.marker_pub.publish(markers)
 
-    def _diagnose(self, t, level, message, out) -> None:
+    def _diagnose(self, level, message, out, stamp) -> None:
         arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
+        arr.header.stamp = stamp
         if self._bad_inputs:
             level = max(level, DiagnosticStatus.WARN)
             message = f'{message}; rejected: {self._bad_inputs[-1]} ({len(self._bad_inputs)}x)'
@@ -260,19 +310,16 @@ class BodyControllerNode(Node):
         self.diag_pub.publish(arr)
 
 
-def main(args=None) -> None:
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = BodyControllerNode()
-        rclpy.spin(node, executor=make_executor(node))
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+USAGE = """usage: body_controller [--ros-args -p use_sim_time:=true --params-file mecant1.yaml ...]
+
+The MECANT I body controller: leg states, IMU and joystick in; leg commands,
+the wrench reference, the force distribution and the body state out, every
+33 ms (-p lockstep:=true: at each cycle instant of the deterministic lockstep)."""
+
+
+def main(args=None) -> int:
+    return run_nodes(lambda: [BodyControllerNode()], list(sys.argv if args is None else args), USAGE)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

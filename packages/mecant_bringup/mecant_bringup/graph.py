@@ -2,11 +2,13 @@
 
 :class:`MachineGraph` is the in-process equivalent of launching the three
 console scripts: one rclpy context (own DDS domain if asked), one
-EventsExecutor serving every node, the simulator's physics
-(stepped by a wall timer of the simulator node, ``SimulatorNode.start``). Faster than real time the simulator runs in
-*lockstep*: it stops at each leg servo's and the body cycle's due instant
-until that controller has answered, so each runs on time, on the sensors
-of that instant, and control is the same at any speed.
+EventsExecutor serving every node, the simulator's physics stepped by a
+wall timer of the simulator node (``SimulatorNode.start``). The graph runs
+in the deterministic lockstep of :mod:`mecant_leg_ctrl.timing`: every
+controller computes each of its instants on the inputs the stamps and the
+configured transport delays name, so a run is a function of its run file
+and seed, whatever the speed and the order callbacks are served in. With a
+``run`` the graph plays it through :class:`mecant_bringup.driver.RunDriver`.
 
     with MachineGraph('soft_soil') as g:
         g.run(10.0, on_tick=...)
@@ -23,35 +25,57 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from mecant_body_ctrl.node import BodyControllerNode
+from mecant_leg_ctrl import params as P
 from mecant_leg_ctrl.node import LegControllerNode
+from mecant_leg_ctrl.timing import to_ns
 from mecant_sim.node import SimulatorNode, spin_until
 
-__all__ = ['MachineGraph', 'record_run']
+from .digest import listen
+from .driver import RunDriver
+from .runs import Run
+
+__all__ = ['MachineGraph', 'record_run', 'lockstep_parameters']
 
 
 def _sim_time() -> list[Parameter]:
     return [Parameter('use_sim_time', value=True)]
 
 
+def lockstep_parameters(seed: int, operator: bool) -> dict[str, object]:
+    """The parameters every node of a lockstep run gets (one process or one per node)."""
+    return {'lockstep': True, 'lockstep_operator': operator, 'transport.seed': seed}
+
+
 class MachineGraph:
-    """Build, run and tear down the whole graph (plus any helper nodes) in this process."""
+    """Build, run and tear down the whole graph (plus any helper nodes) in this process.
+
+    ``run`` (a :class:`~mecant_bringup.runs.Run`) sets the scenario and plays the run's
+    operator script (:attr:`driver`); :attr:`digest` hashes the truth as it arrives.
+    """
 
     def __init__(self, scenario: str = 'flat', seed: int = 0, gui: bool = False, domain_id: int | None = None,
-                 overrides: dict[str, object] | None = None, lockstep: bool = True):
+                 overrides: dict[str, object] | None = None, run: Run | None = None):
         self.context = Context()
         kw = {} if domain_id is None else {'domain_id': domain_id}
         rclpy.init(context=self.context, **kw)
         self.executor = EventsExecutor(context=self.context)
-        extra = [Parameter(k, value=v) for k, v in (overrides or {}).items()]
+        scenario = run.scenario if run is not None else scenario
+        common = {**lockstep_parameters(seed, run is not None), **(overrides or {})}
+        extra = [Parameter(k, value=v) for k, v in common.items()]
         self.sim = SimulatorNode(context=self.context, parameter_overrides=[
             Parameter('scenario', value=scenario), Parameter('seed', value=seed), Parameter('gui', value=gui),
-            Parameter('lockstep', value=lockstep), *[x for x in extra if x.name.startswith(('sim.', 'hydraulics.'))]])
+            *extra])
         ctrl = _sim_time() + [x for x in extra if not x.name.startswith('sim.')]
         self.legs = [LegControllerNode(i, context=self.context, parameter_overrides=ctrl) for i in range(1, 7)]
         self.body = BodyControllerNode(context=self.context, parameter_overrides=ctrl)
         self.nodes: list[Node] = [self.sim, *self.legs, self.body]
         for n in self.nodes:
             self.executor.add_node(n)
+        probe = self.helper('truth_digest')
+        self.digest = listen(probe)
+        self.driver = None
+        if run is not None:
+            self.driver = RunDriver(self.helper('run_driver'), run, P.load(overrides=overrides))
 
     def add(self, node: Node) -> Node:
         """Add a helper node (created with ``context=graph.context``)."""
@@ -83,6 +107,9 @@ class MachineGraph:
         self.sim.on_sample = sample
         try:
             spin_until(self.executor, self.sim.start(duration, real_time_factor))
+            end = time.monotonic() + 2.0       # the last samples' messages on their way
+            while self.digest.samples < self.sim.sim.t_ns // self.sim.sample.period and time.monotonic() < end:
+                self.executor.spin_once(timeout_sec=0.01)
         finally:
             self.sim.on_sample = None
         return time.monotonic() - start
@@ -108,20 +135,18 @@ class MachineGraph:
 
 def record_run(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
                overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
-               progress: Callable[[float], None] | None = None) -> tuple[float, list[str]]:
-    """Play ``run`` (a :class:`mecant_bringup.runs.Run`) on a fresh in-process graph, recording ``bag``.
+               progress: Callable[[float], None] | None = None) -> tuple[float, list[str], str]:
+    """Play ``run`` (a :class:`mecant_bringup.runs.Run`) on a fresh in-process graph, recording ``bag``
+    (None: no bag).
 
-    Returns (wall seconds, the driver's log of service answers).
+    Returns (wall seconds, the driver's log of service answers, the truth digest).
     """
     from .recorder import BagRecorder
-    from .runs import RunDriver
-    with MachineGraph(run.scenario, seed, gui, overrides=overrides) as g:
-        helper = g.helper('run_driver')
-        driver = RunDriver(helper, run)
-        recorder = BagRecorder(helper, bag)
+    with MachineGraph(seed=seed, gui=gui, overrides=overrides, run=run) as g:
+        recorder = BagRecorder(g.helper('recorder'), bag) if bag is not None else None
         try:
-            wall = g.run(duration or run.duration, real_time_factor,
-                         on_tick=lambda t: (driver.tick(t), progress and progress(t)), tick_period=0.01)
+            wall = g.run(duration or run.duration, real_time_factor, on_tick=progress, tick_period=0.05)
         finally:
-            recorder.close()
-        return wall, driver.log
+            if recorder is not None:
+                recorder.close()
+        return wall, g.driver.log, g.digest.hexdigest(to_ns(duration or run.duration))

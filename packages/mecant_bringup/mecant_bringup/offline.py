@@ -1,14 +1,16 @@
-"""The whole control stack against the simulation without ROS: same code, lock-step, deterministic.
+"""The whole control stack against the simulation without ROS: the graph's computation, without the transport.
 
 :class:`OfflineMachine` wires :class:`mecant_body_ctrl.controller.BodyController`
 and six :class:`mecant_leg_ctrl.leg.LegController` to a
-:class:`mecant_sim.simulation.Simulation` at their own rates (sensors 100 Hz,
-leg servos 25 Hz on every 4th sample, body every 33 ms on its own clock
-with rules every 160 ms), passing exactly what the messages carry, with the
-timing of the lockstep graph: a leg's servo uses the sensors of its instant
-and the last body command; the body uses the last sample and leg states.
-Use it for parameter studies and tuning, where DDS timing would only add
-noise; the ROS graph (:mod:`mecant_bringup.graph`) runs the same modules.
+:class:`mecant_sim.simulation.Simulation` through the same lockstep rules as
+the nodes (:class:`~mecant_leg_ctrl.lockstep.LegLockstep`,
+:class:`~mecant_body_ctrl.lockstep.BodyLockstep`,
+:class:`~mecant_sim.lockstep.ValveLockstep`), passing exactly the values the
+messages carry and converting them with the nodes' own functions. Given a
+run file it plays it as :class:`mecant_bringup.driver.RunDriver` does, so a
+run's truth digest (:attr:`OfflineMachine.digest`) is bit for bit the one of
+the graph in one process or in one process per node
+(``scripts/check_repeatable.py``), several times faster.
 """
 from __future__ import annotations
 
@@ -16,75 +18,156 @@ from typing import Callable
 
 import numpy as np
 
-from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
+from mecant_body_ctrl.controller import BodyController, LegInput, Operator
+from mecant_body_ctrl.errors import RejectedInput
 from mecant_body_ctrl.gait import SHIFT, smooth
-from mecant_leg_ctrl.leg import MODE_SWING, Command
-from mecant_sim.offline import OfflineLegs
-from mecant_sim.simulation import Simulation
+from mecant_body_ctrl.inputs import attitude_from_quaternion, leg_input, operator_from_joy
+from mecant_body_ctrl.lockstep import BodyLockstep
+from mecant_leg_ctrl.leg import MODE_SWING, Command, LegController, Reading, Status
+from mecant_leg_ctrl.lockstep import LegLockstep
+from mecant_leg_ctrl.timing import grids, to_ns, to_s
+from mecant_sim.lockstep import ValveLockstep
+from mecant_sim.simulation import Simulation, quaternion_from_roll_pitch
+
+from .digest import TruthDigest
+from .runs import MODES, Run, RunScript, describe
 
 __all__ = ['OfflineMachine', 'swing_transfer', 'transfer_time', 'OLD_SWING']
 
-#: The position servo before issue 7's touch-down work, the baseline of :func:`swing_transfer`: P and
-#: rate damping on the rotary, no speed feedforward nor pressure feedback, and the cylinders' lumped
-#: hose compliance on the rotary motor too.
+#: A simpler position servo, the baseline of :func:`swing_transfer`: P and rate damping on the rotary, no
+#: speed feedforward nor pressure feedback, and the cylinders' lumped hose compliance on the rotary motor too.
 OLD_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
              'leg_control.position_feedforward': [0.0, 0.0, 0.0],
              'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 
+JOY_MAP = {'axis_vx': 1, 'axis_vy': 0, 'axis_wz': 3, 'enable_button': 4}   # the body node's defaults
+
 
 class OfflineMachine:
-    """Body controller + six leg servos + simulation, stepped together."""
+    """Body controller + six leg servos + simulation, stepped together in lockstep.
 
-    def __init__(self, p: dict, scenario='flat', seed: int = 0):
+    Without a ``run`` the operator is :attr:`operator` (set it directly) and
+    the body's services are its methods (``m.body.set_mode('walk')``).
+    ``override(t, leg)`` may replace a leg's command (a Command, or None to
+    keep the body's).
+    """
+
+    def __init__(self, p: dict, scenario='flat', seed: int = 0, run: Run | None = None):
         self.p = p
         self.sim = Simulation(p, scenario, seed)
-        self.legs = OfflineLegs(self.sim, p)
+        self.legs = [LegController(p, i) for i in range(1, 7)]
+        self.status: list[Status | None] = [None] * 6
+        self.schedules = [LegLockstep(p, i) for i in range(1, 7)]
         self.body = BodyController(p)
+        self.body_schedule = BodyLockstep(p, operator=run is not None)
+        self.valves = ValveLockstep(p)
+        self.sample = grids(p)['sample']
+        self.script = RunScript(run) if run is not None else None
         self.operator = Operator()
-        self.commands: dict[int, Command] = {}
+        self.override: Callable[[float, int], Command | None] | None = None
         self.out = None
-        self._next_body = 0.0
-        self._imu = None
+        self.body_legs: dict[int, LegInput] = {}
+        self.log: list[str] = []
+        self.digest = TruthDigest()
 
-    def _body_step(self, t: float):
-        legs = {}
-        for i, st in enumerate(self.legs.status, start=1):
-            if st is not None and st.fault != 1:
-                legs[i] = LegInput(st.foot_position, st.joints, t, st.contact, st.fault, st.foot_force)
-        imu = self._imu
-        if imu is None or not legs:
-            return
-        out = self.body.step(t, legs, imu.roll, imu.pitch, imu.rate, self.operator)
-        self.out = out
-        for i, (mode, force, position) in leg_commands(out, self.body.leg_mode,
-                                                       self.p['body_control.ground_search_force']).items():
-            self.commands[i] = Command(t, i, mode, force, position)
+    def run(self, seconds: float, each_sample: Callable[[float], None] | None = None) -> None:
+        """Advance ``seconds``; ``each_sample(t)`` after every sensor sample."""
+        end = self.sim.t_ns + to_ns(seconds)
+        while self.sim.t_ns < end:
+            t = self.sim.t_ns
+            if self.sample.index(t):
+                self._sample(t)
+                if each_sample is not None:
+                    each_sample(self.sim.t)
+            due = self.valves.due(t)
+            assert due is not None, f'offline lockstep: no valve command of {self.valves.waiting_for} at {t} ns'
+            for leg, u in due:
+                self.sim.set_valves(leg, u)
+            self.sim.step(1)
 
-    def command(self, t: float, leg: int) -> Command | None:
-        return self.commands.get(leg)
+    def _sample(self, t: int) -> None:
+        """What the simulator node publishes at a sample, the operator's actions, then every
+        controller instant whose inputs are there."""
+        for i, s in enumerate(self.sim.sensors(), start=1):
+            self.schedules[i - 1].put_reading(t, Reading(to_s(t), s.position, s.velocity, s.pressure_a,
+                                                         s.pressure_b, float(s.supply)))
+        imu = self.sim.imu(self.p['sim.sensor_period'])
+        self.body_schedule.put_imu(t, (*attitude_from_quaternion(*quaternion_from_roll_pitch(imu.roll, imu.pitch)),
+                                       np.array(imu.rate.tolist())))
+        self.digest.add_truth(t, self.sim.truth())
+        if self.script is not None:
+            self._operator(t)
+        while self._legs() + self._body():
+            pass
 
-    def run(self, seconds: float, each_sample: Callable[[float], None] | None = None):
-        """Advance ``seconds``; ``each_sample(t)`` after every sensor sample.
+    def _operator(self, t: int) -> None:
+        for e in self.script.actions(to_s(t)):
+            self.log.append(self._apply(e))
+        axes, buttons = self.script.joy(to_s(t))
+        try:
+            op = operator_from_joy(axes, buttons, JOY_MAP, self.p['body_control.max_speed'],
+                                   self.p['body_control.max_rate'])
+        except RejectedInput:
+            op = None
+        self.body_schedule.put_joy(t, op)
 
-        The body runs on its own 33 ms grid, like its timer in the graph,
-        not on the servos' 40 ms: aligned with them (the first sample after
-        each due time, as this did before) it ran at 25 Hz on leg states of
-        that very instant, and the offline decomposed walk_soft maxima were
-        0.28-0.36 where the graph's are 0.34-0.57 (0.30-0.50 on its own grid).
-        """
-        period = self.p['body_control.period']
+    def _apply(self, e: dict) -> str:
+        """One event, as the node's service would answer it."""
+        what = describe(e) if e['t'] > 0 or 'mode' not in e else f'mode {e["mode"]}'
+        try:
+            if 'altitude' in e:
+                self.body.set_altitude(float(e['altitude']))
+                msg = f'altitude reference {float(e["altitude"]):.3f} m'
+            elif 'mode' in e:
+                self.body.set_mode(MODES[MODES.index(e['mode'])])
+                msg = f'mode {self.body.mode}'
+            elif 'lift' in e:
+                msg = self.body.lift_legs([int(i) for i in e['lift']], {i: s.foot for i, s in self.body_legs.items()})
+            elif 'release_support' in e:
+                msg = f'released support {self.sim.release_support(int(e["release_support"]))!r}'
+            elif 'soil' in e:
+                self.sim.set_soil(e['soil']['patch'], float(e['soil']['value']))
+                msg = f'soil {e["soil"]["patch"]!r} stiffness x{float(e["soil"]["value"]):g}'
+            else:
+                push = e['push']
+                self.sim.apply_push([float(v) for v in push['force']],
+                                    [float(v) for v in push.get('offset', [0, 0, 0])], float(push['duration']))
+                msg = 'push'
+            return f'{what}: ok {msg}'
+        except (ValueError, KeyError) as exc:
+            return f'{what}: refused {exc}'
 
-        def sample(t):
-            self._imu = self.sim.imu(self.p['sim.sensor_period'])
-            if each_sample is not None:
-                each_sample(t)
+    def _legs(self) -> int:
+        done = 0
+        for i, (leg, schedule) in enumerate(zip(self.legs, self.schedules), start=1):
+            while (ready := schedule.next()) is not None:
+                s, reading, earlier, command = ready
+                own = self.override(to_s(s), i) if self.override is not None else None
+                u, st = leg.step(to_s(s), reading, own or command, earlier)
+                self.status[i - 1] = st
+                self.valves.put(i, s, u.tolist())
+                try:
+                    state = leg_input(i, np.nan_to_num(st.foot_position), np.nan_to_num(st.joints), to_s(s),
+                                      st.contact, st.fault, np.nan_to_num(st.foot_force))
+                except RejectedInput:
+                    state = None
+                self.body_schedule.put_leg(i, s, state)
+                done += 1
+        return done
 
-        def tick(t):
-            if t >= self._next_body - 1e-9:
-                self._body_step(t)
-                while self._next_body <= t + 1e-9:
-                    self._next_body += period
-        self.legs.run(seconds, self.command, sample, tick)
+    def _body(self) -> int:
+        done = 0
+        while (ready := self.body_schedule.next()) is not None:
+            b, legs, attitude, operator = ready
+            self.body_legs = legs
+            cycle = self.body.cycle(to_s(b), legs, attitude, operator if self.script is not None else self.operator)
+            if cycle.out is not None:
+                self.out = cycle.out
+            for i, (mode, force, position) in cycle.commands.items():
+                self.schedules[i - 1].put_command(b, Command(to_s(b), i, int(mode), np.array(force, float),
+                                                             np.array(position, float)))
+            done += 1
+        return done
 
     def close(self):
         self.sim.close()
@@ -114,21 +197,20 @@ def swing_transfer(p: dict, leg: int = 3, distance: float = 0.45, duration: floa
     rec = []
     try:
         m.run(2.0)
-        m.body.lift_legs([leg], {i: s.foot_position for i, s in enumerate(m.legs.status, start=1)})
+        m.body.lift_legs([leg], {i: s.foot_position for i, s in enumerate(m.status, start=1)})
         m.run(2.0)
-        start = m.legs.status[leg - 1].foot_position.copy()
+        start = m.status[leg - 1].foot_position.copy()
         t0 = m.sim.t + 0.1
-        body_command = m.command
 
         def command(t, i):
             if i != leg:
-                return body_command(t, i)
+                return None
             return Command(t, leg, MODE_SWING, np.zeros(3),
                            start + [distance * smooth((t - t0) / duration), 0.0, 0.0])
 
-        m.command = command
+        m.override = command
         m.run(duration + window[1] + 0.3, lambda t: rec.append(
-            (t - t0, m.legs.status[leg - 1].foot_position[0] - start[0], m.sim.truth().foot_position[leg - 1][0])))
+            (t - t0, m.status[leg - 1].foot_position[0] - start[0], m.sim.truth().foot_position[leg - 1][0])))
     finally:
         m.close()
     t, x, xw = (np.array(c) for c in zip(*rec))

@@ -1,8 +1,9 @@
 """The graph as one OS process per node (``--processes`` of the runner and the benchmark).
 
-:func:`start_graph` starts six leg controllers and the body controller, then
-the simulator (in lockstep, so it waits for them), on an isolated DDS domain
-with localhost discovery, and points this process at the same domain;
+:func:`start_graph` starts six leg controllers, the body controller and
+the simulator, all in the deterministic lockstep (so the simulator waits
+for them), with this interpreter, on an isolated DDS domain with localhost
+discovery, and points this process at the same domain;
 :func:`stop_graph` stops them with SIGINT (SIGKILL after 10 s).
 """
 from __future__ import annotations
@@ -11,35 +12,46 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import time
+from typing import Callable
 
-__all__ = ['start_graph', 'stop_graph']
+from mecant_leg_ctrl.timing import to_ns
+
+__all__ = ['start_graph', 'stop_graph', 'record_processes']
+
+
+def _module(name: str) -> list[str]:
+    """A node's console script as this interpreter runs it (no PATH needed)."""
+    return [sys.executable, '-m', name]
 
 
 def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_factor: float = 0.0,
-                gui: bool = False, quiet: bool = False,
+                gui: bool = False, quiet: bool = False, operator: bool = False,
                 overrides: dict[str, object] | None = None) -> tuple[dict[str, subprocess.Popen], int]:
-    """Start the eight processes; returns ({name: process}, DDS domain id).
+    """Start the eight processes in lockstep; returns ({name: process}, DDS domain id).
 
     ``overrides`` (parameter name -> value) go to every process; each node
-    takes the ones it declares.
+    takes the ones it declares. ``operator``: a run driver in this process
+    will play the operator (``lockstep_operator``).
     """
+    from .graph import lockstep_parameters
     domain = 100 + os.getpid() % 100
     os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     env = dict(os.environ)
     out = subprocess.DEVNULL if quiet else None
-    sim_time = ['-p', 'use_sim_time:=true']
-    for k, v in (overrides or {}).items():
-        sim_time += ['-p', f'{k}:={json.dumps(v)}']
-    procs = {f'leg_{i}': subprocess.Popen(['leg_controller', '--ros-args', '-p', f'leg_id:={i}', *sim_time],
-                                          env=env, stdout=out, stderr=out) for i in range(1, 7)}
-    procs['body'] = subprocess.Popen(['body_controller', '--ros-args', *sim_time], env=env, stdout=out, stderr=out)
-    time.sleep(1.0)
+    args = ['-p', 'use_sim_time:=true']
+    for k, v in {**lockstep_parameters(seed, operator), **(overrides or {})}.items():
+        args += ['-p', f'{k}:={json.dumps(v)}']
+    procs = {f'leg_{i}': subprocess.Popen([*_module('mecant_leg_ctrl.node'), '--ros-args', '-p', f'leg_id:={i}',
+                                           *args], env=env, stdout=out, stderr=out) for i in range(1, 7)}
+    procs['body'] = subprocess.Popen([*_module('mecant_body_ctrl.node'), '--ros-args', *args],
+                                     env=env, stdout=out, stderr=out)
     procs['sim'] = subprocess.Popen(
-        ['mecant_sim', '--ros-args', '-p', f'scenario:={scenario}', '-p', f'seed:={seed}', '-p', 'lockstep:=true',
-         '-p', f'real_time_factor:={real_time_factor}', '-p', f'duration:={duration}',
+        [*_module('mecant_sim.node'), '--ros-args', '-p', f'scenario:={scenario}', '-p', f'seed:={seed}',
+         '-p', f'real_time_factor:={real_time_factor}', '-p', f'duration:={float(duration)}',
          '-p', f'gui:={str(gui).lower()}',
-         '-p', 'sim.clock_period:=0.005', *sim_time[2:]],   # 200 Hz /clock: every process pays for every tick
+         '-p', 'sim.clock_period:=0.005', *args[2:]],   # 200 Hz /clock: every process pays for every tick
         env=env, stdout=out, stderr=out)
     return procs, domain
 
@@ -53,3 +65,48 @@ def stop_graph(procs: dict[str, subprocess.Popen]) -> None:
             p.wait(10)
         except subprocess.TimeoutExpired:
             p.kill()
+
+
+def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
+                     overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
+                     progress: Callable[[float], None] | None = None) -> tuple[float, list[str], str]:
+    """Play ``run`` on the graph as one OS process per node; this process drives, records ``bag``
+    (None: no bag) and hashes the truth. Returns (wall seconds, the driver's log, the truth digest)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    from mecant_leg_ctrl import params as P
+    from .digest import listen
+    from .driver import RunDriver
+    from .recorder import BagRecorder
+    duration = duration or run.duration
+    procs, _ = start_graph(run.scenario, duration + 0.5, seed=seed, real_time_factor=real_time_factor, gui=gui,
+                           overrides=overrides, operator=True)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = Node('run_driver', context=context, parameter_overrides=[Parameter('use_sim_time', value=True)])
+    ex = SingleThreadedExecutor(context=context)   # the EventsExecutor busy-spins under sim time
+    ex.add_node(node)
+    driver = RunDriver(node, run, P.load(overrides=overrides))
+    digest = listen(node)
+    recorder = BagRecorder(node, bag) if bag is not None else None
+    start = time.monotonic()
+    try:
+        while driver.t < duration and procs['sim'].poll() is None:
+            ex.spin_once(timeout_sec=0.1)
+            if progress is not None:
+                progress(driver.t)
+        end = time.monotonic() + 2.0     # the last truth messages on their way
+        while digest.samples < driver.sample.last(to_ns(duration)) // driver.sample.period and time.monotonic() < end:
+            ex.spin_once(timeout_sec=0.05)
+    finally:
+        wall = time.monotonic() - start
+        if recorder is not None:
+            recorder.close()
+        stop_graph(procs)
+        node.destroy_node()
+        ex.shutdown()
+        rclpy.try_shutdown(context=context)
+    return wall, driver.log, digest.hexdigest(to_ns(duration))

@@ -15,12 +15,14 @@ events and a scripted joystick::
       - {t: 3.0, soil: {patch: bog, value: 0.5}}       # sim/event SET_SOIL
       - {t: 4.0, mode: motion}                         # body/set_mode
       - {t: 0.2, lift: [3, 6]}                         # body/lift_legs ([] puts all down)
-    joy:                           # sensor_msgs/Joy held from t until the next entry, 20 Hz
+    joy:                           # sensor_msgs/Joy held from t until the next entry (sent every sample)
       - {t: 2.0, axes: [0.0, 0.5, 0.0, 0.0], buttons: [0, 0, 0, 0, 1]}
     metrics: [attitude_recovery]   # names in mecant_bringup.analysis.METRICS
 
-:class:`RunDriver` plays the script through the graph's ROS interfaces
-(services, ``/joy``), exactly what an operator's tools would do.
+:class:`RunScript` gives the script's actions instant by instant;
+:class:`mecant_bringup.driver.RunDriver` plays them through the graph's ROS
+interfaces (services, ``/joy``), exactly what an operator's tools would do,
+and :class:`mecant_bringup.offline.OfflineMachine` applies them directly.
 """
 from __future__ import annotations
 
@@ -28,14 +30,12 @@ import math
 import pathlib
 from dataclasses import dataclass, field
 
+import numpy as np
 import yaml
-from rclpy.node import Node
-from sensor_msgs.msg import Joy
 
-from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SimEvent
 from mecant_sim.scenario import check_number, data_dir
 
-__all__ = ['Run', 'RunError', 'load_run', 'available_runs', 'RunDriver', 'runs_dir']
+__all__ = ['Run', 'RunError', 'RunScript', 'load_run', 'parse_run', 'available_runs', 'runs_dir', 'describe', 'MODES']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
 
@@ -122,65 +122,41 @@ def load_run(name_or_path: str) -> Run:
     return parse_run(yaml.safe_load(path.read_text()), str(path))
 
 
-class RunDriver:
-    """Plays a :class:`Run`'s events and joystick script through ROS from a helper node."""
+class RunScript:
+    """A run's operator actions by instant, without ROS: what the run driver sends and the offline
+    runner applies. :meth:`actions` is asked once per sensor sample, in time order."""
 
-    def __init__(self, node: Node, run: Run):
-        self.node, self.run = node, run
+    NEUTRAL_JOY = ([0.0] * 8, [0] * 12)     # no stick, no button: the operator's message when the run has none
+
+    def __init__(self, run: Run):
+        self.run = run
         self.pending = list(run.events)
         self.joy_script = list(run.joy)
         self.joy_current = None
-        self.joy_pub = node.create_publisher(Joy, 'joy', 10)
-        self.cli_alt = node.create_client(SetAltitude, 'body/set_altitude')
-        self.cli_mode = node.create_client(SetBodyMode, 'body/set_mode')
-        self.cli_event = node.create_client(SimEvent, 'sim/event')
-        self.cli_lift = node.create_client(LiftLegs, 'body/lift_legs')
-        self.log: list[str] = []
-        self._last_joy = -math.inf
-        self._started = False
+        self.started = False
 
-    def _answered(self, what):
-        def done(fut):
-            res = fut.result()
-            self.log.append(f'{what}: {"ok" if res.success else "refused"} {res.message}'.strip())
-        return done
-
-    def _call(self, client, request, what):
-        client.call_async(request).add_done_callback(self._answered(what))
-
-    def tick(self, t: float) -> None:
-        """Fire what is due at sim time ``t``; publish the scripted joystick at 20 Hz."""
-        if not self._started and self.run.mode != 'stand':
-            self._call(self.cli_mode, SetBodyMode.Request(mode=MODES.index(self.run.mode)), f'mode {self.run.mode}')
-        self._started = True
+    def actions(self, t: float) -> list[dict]:
+        """The events due at sim time ``t`` [s] (the run's body mode first, at the first call)."""
+        out = []
+        if not self.started and self.run.mode != 'stand':
+            out.append({'t': 0.0, 'mode': self.run.mode})
+        self.started = True
         while self.pending and self.pending[0]['t'] <= t + 1e-9:
-            self._fire(self.pending.pop(0))
+            out.append(self.pending.pop(0))
+        return out
+
+    def joy(self, t: float) -> tuple[list[float], list[int]]:
+        """The joystick held at ``t``: axes (as float32, as sensor_msgs/Joy carries them), buttons."""
         while self.joy_script and self.joy_script[0]['t'] <= t + 1e-9:
             self.joy_current = self.joy_script.pop(0)
-        if self.joy_current is not None and t - self._last_joy >= 0.05 - 1e-9:
-            m = Joy(axes=[float(a) for a in self.joy_current['axes']],
-                    buttons=[int(b) for b in self.joy_current['buttons']])
-            m.header.stamp = self.node.get_clock().now().to_msg()
-            self.joy_pub.publish(m)
-            self._last_joy = t
+        if self.joy_current is None:
+            axes, buttons = self.NEUTRAL_JOY
+        else:
+            axes, buttons = self.joy_current['axes'], self.joy_current['buttons']
+        return [float(np.float32(a)) for a in axes], [int(b) for b in buttons]
 
-    def _fire(self, e: dict) -> None:
-        t = e['t']
-        if 'altitude' in e:
-            self._call(self.cli_alt, SetAltitude.Request(altitude=float(e['altitude'])), f't={t:g} altitude')
-        elif 'mode' in e:
-            self._call(self.cli_mode, SetBodyMode.Request(mode=MODES.index(e['mode'])), f't={t:g} mode')
-        elif 'lift' in e:
-            self._call(self.cli_lift, LiftLegs.Request(legs=[int(i) for i in e['lift']]), f't={t:g} lift')
-        elif 'release_support' in e:
-            self._call(self.cli_event, SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT,
-                                                        leg_id=int(e['release_support'])), f't={t:g} release')
-        elif 'soil' in e:
-            self._call(self.cli_event, SimEvent.Request(event=SimEvent.Request.SET_SOIL, patch=e['soil']['patch'],
-                                                        value=float(e['soil']['value'])), f't={t:g} soil')
-        elif 'push' in e:
-            p = e['push']
-            req = SimEvent.Request(event=SimEvent.Request.PUSH, duration=float(p['duration']))
-            req.force.x, req.force.y, req.force.z = (float(v) for v in p['force'])
-            req.offset.x, req.offset.y, req.offset.z = (float(v) for v in p.get('offset', [0, 0, 0]))
-            self._call(self.cli_event, req, f't={t:g} push')
+
+def describe(e: dict) -> str:
+    """A short name of an event, for the driver's log."""
+    kind = next(k for k in e if k != 't')
+    return f't={e["t"]:g} {"release" if kind == "release_support" else kind}'

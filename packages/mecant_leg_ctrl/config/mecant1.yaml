@@ -223,6 +223,21 @@
       mu: 0.5                      # [-] friction coefficient of the QP friction pyramid. est.: forest soil
       min_normal_force: 200.0      # [N] unilateral support minimum
       stability_min_margin: 0.10   # [m] below this margin the gait should change the support set
+    transport:
+      # Lockstep transport (mecant_leg_ctrl.timing): what each hop of the graph adds between the instant
+      # a message answers (its stamp) and the instant its receiver may use it, applied identically in one
+      # process, with one process per node and offline. Jitter is uniform in [0, jitter), drawn from
+      # transport.seed, the message's source and stamp.
+      sensor_delay: 0.0            # [s] simulator -> leg and body (LegSensors, Imu)
+      sensor_jitter: 0.0           # [s]
+      valve_delay: 0.0             # [s] leg -> valves (ValveCommand)
+      valve_jitter: 0.0            # [s]
+      state_delay: 0.0             # [s] leg -> body (LegState)
+      state_jitter: 0.0            # [s]
+      command_delay: 0.0           # [s] body -> leg (LegCommand)
+      command_jitter: 0.0          # [s]
+      seed: 0                      # jitter seed; the runners set it to the run's seed
+      timeout: 1.0                 # [s] wall time the body waits for a leg state (legs 1.5x, simulator 2x)
     sim:
       # PyBullet simulator (mecant_sim.simulation); sensor noise from a seeded generator
       physics_period: 0.001        # [s] physics and hydraulics step (>= 1 kHz)

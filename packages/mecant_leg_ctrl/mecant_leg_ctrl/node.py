@@ -11,28 +11,28 @@ status on ``/diagnostics``. ``leg_control.controller`` and
 """
 from __future__ import annotations
 
+import re
 import sys
+import time
 
 import numpy as np
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 
+from builtin_interfaces.msg import Time
+from rclpy.clock import Clock, ClockType
 from std_msgs.msg import Header
 
 from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 
 from .leg import Command, LegController, Reading
-from .ros_params import declare_machine_parameters, validator
+from .lockstep import LegLockstep
+from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
+from .timing import NS, stamp_ns, to_s
 
-PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.')
-
-
-def _stamp(msg) -> float:
-    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
 
 
 class LegControllerNode(Node):
@@ -45,20 +45,30 @@ class LegControllerNode(Node):
             description='which leg this node servos (1 front-left ... 6 rear-right)', read_only=True,
             integer_range=[IntegerRange(from_value=1, to_value=6, step=1)])).value
         p = declare_machine_parameters(self, PREFIXES)
+        self.lockstep = self.declare_parameter('lockstep', False, ParameterDescriptor(
+            description='deterministic lockstep: run each servo instant once its sensor sample and body command '
+                        'have arrived (mecant_leg_ctrl.timing), not on a timer', read_only=True)).value
         self.core = LegController(p, self.leg_id)
+        self.schedule = LegLockstep(p, self.leg_id)
+        self.timeout = 1.5 * p['transport.timeout']     # longer than the body waits for a silent leg
+        self._wait_since: float | None = None
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.readings: list[Reading] = []       # the latest two: now and ~10 ms earlier (Eq. 72)
         self.command: Command | None = None
         self.rejected: str | None = None
         n = self.leg_id
-        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
-        self.create_subscription(LegSensors, f'leg_{n}/sensors', self._on_sensors, qos_profile_sensor_data)
+        reliable = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        sensor_qos = lockstep_qos() if self.lockstep else qos_profile_sensor_data
+        self.create_subscription(LegSensors, f'leg_{n}/sensors', self._on_sensors, sensor_qos)
         self.create_subscription(LegCommand, f'leg_{n}/command', self._on_command, reliable)
         self.valve_pub = self.create_publisher(ValveCommand, f'leg_{n}/valve_command', reliable)
         self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_timer(p['leg_control.servo_period'], self._tick)
+        if self.lockstep:
+            self.create_timer(0.1, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        else:
+            self.create_timer(p['leg_control.servo_period'], self._tick)
 
     def now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -81,20 +91,51 @@ class LegControllerNode(Node):
     def _on_sensors(self, m: LegSensors):
         if m.leg_id != self.leg_id:
             return self._reject(f'leg_id: sensors of leg {m.leg_id} on leg {self.leg_id}\'s topic')
-        r = Reading(_stamp(m), np.array(m.position), np.array(m.velocity), np.array(m.pressure_a),
+        t = stamp_ns(m.header.stamp)
+        r = Reading(to_s(t), np.array(m.position), np.array(m.velocity), np.array(m.pressure_a),
                     np.array(m.pressure_b), float(m.supply_pressure))
+        if self.lockstep:
+            self.schedule.put_reading(t, r)
+            return self._advance()
         self.readings = [*self.readings[-1:], r]
 
     def _on_command(self, m: LegCommand):
-        self.command = Command(_stamp(m), int(m.leg_id), int(m.mode), np.array([m.force.x, m.force.y, m.force.z]),
-                               np.array([m.position.x, m.position.y, m.position.z]))
+        t = stamp_ns(m.header.stamp)
+        c = Command(to_s(t), int(m.leg_id), int(m.mode), np.array([m.force.x, m.force.y, m.force.z]),
+                    np.array([m.position.x, m.position.y, m.position.z]))
+        if self.lockstep:
+            self.schedule.put_command(t, c)
+            return self._advance()
+        self.command = c
 
     def _tick(self):
-        now = self.now()
         reading = self.readings[-1] if self.readings else None
         earlier = self.readings[0] if len(self.readings) == 2 else None
-        voltage, st = self.core.step(now, reading, self.command, earlier)
-        stamp = self.get_clock().now().to_msg()
+        self._cycle(self.now(), reading, earlier, self.command, self.get_clock().now().to_msg())
+
+    def _advance(self, give_up: bool = False):
+        """Lockstep: run every servo instant whose inputs have arrived."""
+        while (ready := self.schedule.next(give_up)) is not None:
+            s, reading, earlier, command = ready
+            self._cycle(to_s(s), reading, earlier, command, Time(sec=s // NS, nanosec=s % NS))
+            self._wait_since, give_up = None, False
+
+    def _watchdog(self):
+        """Lockstep: an input missing for ``transport.timeout`` of wall time is given up on (and said)."""
+        if self.schedule.waiting_for is None or self.schedule.waiting_for[0] != 'command':
+            self._wait_since = None      # waiting for the simulator's time is not a fault
+            return
+        now = time.monotonic()
+        patience = self.timeout if self.schedule.waiting_for in self.schedule.inbox.boxes else 30.0
+        if self._wait_since is None:
+            self._wait_since = now
+        elif now - self._wait_since > patience:
+            self._reject(f'lockstep: no body command for {patience:g} s; going on without it (the leg holds)')
+            self.schedule.inbox.absent.add(self.schedule.waiting_for)
+            self._advance(give_up=True)
+
+    def _cycle(self, now: float, reading, earlier, command, stamp):
+        voltage, st = self.core.step(now, reading, command, earlier)
         self.valve_pub.publish(ValveCommand(leg_id=self.leg_id, voltage=voltage.tolist(),
                                             header=self._header(stamp, f'leg_{self.leg_id}')))
         out = LegState(leg_id=self.leg_id, mode=st.mode, contact=st.contact, fault=st.fault,
@@ -104,7 +145,9 @@ class LegControllerNode(Node):
         out.foot_position.x, out.foot_position.y, out.foot_position.z = np.nan_to_num(st.foot_position).tolist()
         out.foot_force.x, out.foot_force.y, out.foot_force.z = np.nan_to_num(st.foot_force).tolist()
         self.state_pub.publish(out)
-        if st.reason:
+        if st.reason == 'no command':     # expected until the body controller's first command
+            self.get_logger().debug(st.reason, throttle_duration_sec=1.0)
+        elif st.reason:
             self.get_logger().warn(st.reason, throttle_duration_sec=1.0)
         self._diagnose(stamp, st)
 
@@ -128,35 +171,22 @@ class LegControllerNode(Node):
         self.diag_pub.publish(arr)
 
 
-def make_executor(node: Node):
-    """EventsExecutor (about 4x cheaper per message) on wall time; the SingleThreadedExecutor under
-    ``use_sim_time``: rclpy's EventsExecutor spins at 100 % CPU while no /clock has arrived."""
-    if node.get_parameter('use_sim_time').value:
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
+USAGE = """usage: leg_controller [--all] [--ros-args -p leg_id:=N -p use_sim_time:=true ...]
+
+Servo one MECANT I leg (leg_id, 1..6) or, with --all, all six in one process:
+LegSensors + LegCommand in, ValveCommand + LegState out, every 40 ms
+(-p lockstep:=true: at each servo instant of the deterministic lockstep)."""
 
 
-def main(args=None) -> None:
+def main(args=None) -> int:
     """Run one leg (``--ros-args -p leg_id:=N``) or, with ``--all``, all six in one process."""
-    argv = sys.argv if args is None else args
+    argv = list(sys.argv if args is None else args)
     all_legs = '--all' in argv
-    rclpy.init(args=[a for a in argv if a != '--all'])
-    nodes = []
-    try:
-        nodes = [LegControllerNode(i) for i in range(1, 7)] if all_legs else [LegControllerNode()]
-        executor = make_executor(nodes[0])
-        for n in nodes:
-            executor.add_node(n)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        for n in nodes:
-            n.destroy_node()
-        rclpy.try_shutdown()
+    argv = [a for a in argv if a != '--all']
+    named = [int(m.group(1)) for a in argv if (m := re.fullmatch(r'leg_id:=([1-6])', a))]
+    return run_nodes(lambda: [LegControllerNode(i) for i in range(1, 7)] if all_legs else
+                     [LegControllerNode(named[-1] if named else None)], argv, USAGE)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

@@ -13,6 +13,9 @@ from rclpy.node import Node
 
 from mecant_leg_ctrl import params as P
 
+#: The parameters of the lockstep's grids (:func:`mecant_leg_ctrl.timing.grids`), declared by every node.
+LOCKSTEP_GRIDS = ('sim.sensor_period', 'leg_control.servo_period', 'body_control.period')
+
 _TYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
           bool: ParameterType.PARAMETER_BOOL, str: ParameterType.PARAMETER_STRING,
           list: ParameterType.PARAMETER_DOUBLE_ARRAY}
@@ -67,3 +70,78 @@ def validator(prefixes: tuple[str, ...]):
                 return SetParametersResult(successful=False, reason=str(exc))
         return SetParametersResult(successful=True)
     return check
+
+
+def lockstep_qos(depth: int = 50):
+    """QoS of every topic the lockstep waits on: reliable (a lost message would stall it) and
+    transient local (a node that matches late still gets the first instants' messages)."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    return QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def make_executor(node: Node):
+    """EventsExecutor (cheaper per message) on wall time; the SingleThreadedExecutor under
+    ``use_sim_time``: rclpy's EventsExecutor spins at 100 % CPU while no /clock has arrived."""
+    if node.get_parameter('use_sim_time').value:
+        from rclpy.executors import SingleThreadedExecutor
+        return SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def stop_on_signals() -> list[bool]:
+    """SIGINT and SIGTERM set the returned flag (``flag[0]``) instead of interrupting whatever
+    callback runs; a spin loop that checks it stops cleanly. Use with rclpy's own signal
+    handlers off (``SignalHandlerOptions.NO``)."""
+    import signal
+    flag = [False]
+
+    def stop(*_):
+        flag[0] = True
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+    return flag
+
+
+def wants_help(argv: list[str]) -> bool:
+    """``-h`` or ``--help`` among the arguments before ``--ros-args``."""
+    own = argv[1:argv.index('--ros-args')] if '--ros-args' in argv else argv[1:]
+    return any(a in ('-h', '--help') for a in own)
+
+
+def run_nodes(make_nodes, argv: list[str], usage: str) -> int:
+    """A console script's life: ``--help`` prints ``usage`` and returns at once; otherwise rclpy is
+    initialised with ``argv``, ``make_nodes()`` builds the nodes, and they are served until SIGINT or
+    SIGTERM, which stop the process within a second without a traceback."""
+    import sys
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
+    if wants_help(argv):
+        print(usage)
+        return 0
+    stopping = stop_on_signals()
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    nodes = []
+    try:
+        nodes = make_nodes()
+        executor = make_executor(nodes[0])
+        for n in nodes:
+            executor.add_node(n)
+        while rclpy.ok() and not stopping[0]:
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception as exc:    # a configuration error: one line, no traceback
+        from .params import ParameterError
+        if not isinstance(exc, ParameterError):
+            raise
+        print(f'{argv[0]}: {exc}', file=sys.stderr)
+        return 2
+    finally:
+        for n in nodes:
+            n.destroy_node()
+        rclpy.try_shutdown()
+    return 0

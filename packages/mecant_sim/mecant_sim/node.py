@@ -21,92 +21,93 @@ import math
 import sys
 import time
 
-import rclpy.clock
-
 import numpy as np
 import rclpy
+import rclpy.clock
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
+from rclpy.signals import SignalHandlerOptions
 from rclpy.node import Node
 from rclpy.task import Future
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, Joy
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
 
-from mecant_leg_ctrl.ros_params import declare_machine_parameters
+from mecant_leg_ctrl.params import ParameterError
+from mecant_leg_ctrl.ros_params import declare_machine_parameters, lockstep_qos, stop_on_signals, wants_help
+from mecant_leg_ctrl.timing import NS, grids, stamp_ns, to_ns, to_s
 from mecant_msgs.msg import LegSensors, ValveCommand
 from mecant_msgs.srv import ResetSim, SimEvent
 
+from .lockstep import ValveLockstep
 from .scenario import ScenarioError
-from .simulation import Simulation
+from .simulation import Simulation, quaternion_from_roll_pitch
 
 LEGS = range(1, 7)
 CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
                        history=HistoryPolicy.KEEP_LAST)
 
 
-def _time_msg(t: float) -> Time:
-    ns = int(round(t * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def _quat_from_roll_pitch(roll: float, pitch: float):
-    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2)
-    return sr * cp, cr * sp, -sr * sp, cr * cp   # x y z w, yaw 0
+def _time_msg(ns: int) -> Time:
+    return Time(sec=ns // NS, nanosec=ns % NS)
 
 
 class SimulatorNode(Node):
-    """Thin node around the simulation; :meth:`tick` advances one clock period."""
+    """Thin node around the simulation; :meth:`start` steps it from a wall timer."""
 
     def __init__(self, **kwargs):
         super().__init__('mecant_sim', **kwargs)
-        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'sim.', 'leg_control.', 'body_control.'))
+        p = declare_machine_parameters(self, ('machine.', 'leg.', 'hydraulics.', 'sim.', 'leg_control.',
+                                              'body_control.', 'transport.'))
         desc = lambda text: ParameterDescriptor(description=text, read_only=True)  # noqa: E731
         scenario = self.declare_parameter('scenario', 'flat', desc('scenario file name or path')).value
         seed = self.declare_parameter('seed', 0, desc('noise seed')).value
         gui = self.declare_parameter('gui', False, desc('show the PyBullet window')).value
         self.lockstep = self.declare_parameter('lockstep', False, desc(
-            'never run ahead of the controllers: wait for each leg\'s valve command and the body state '
-            'once a period (faster-than-real-time runs)')).value
+            'deterministic lockstep: each valve command acts from its stamp plus the valve hop\'s delay on, '
+            'and physics waits for it (mecant_leg_ctrl.timing); faster than real time')).value
+        self.operator = self.declare_parameter('lockstep_operator', False, desc(
+            'lockstep: also wait, at every sensor sample, for the scripted operator\'s /joy of that instant '
+            '(the run driver)')).value
         self.sim = Simulation(p, scenario, seed, gui)
         self.p = p
-        self.steps_per_tick = max(1, int(round(p['sim.clock_period'] / p['sim.physics_period'])))
-        self.ticks_per_sample = max(1, int(round(p['sim.sensor_period'] / p['sim.clock_period'])))
-        self.tick_count = 0
-        self.followers: dict[str, list] = {}   # lockstep: name -> [period, last stamp, heard]
+        self.sample = grids(p)['sample']
+        self.clock_ns = to_ns(p['sim.clock_period'])
+        self.valves = ValveLockstep(p)
+        self.timeout = 2.0 * p['transport.timeout']     # longer than a leg waits for the body
+        self.joy_through = -1            # lockstep operator: latest /joy stamp heard [ns]
+        self.heard: set[tuple[str, int]] = set()
+        self._published = -1             # t_ns whose outputs are out
         self._reminded = -math.inf
-        self._late_since: float | None = None
+        self._wait_since: float | None = None
         self._stepper = None
         self.done = None
         self.on_sample = None           # optional hook called after each sensor sample with the sim time
         self.rejected: list[str] = []
+        data_qos = lockstep_qos() if self.lockstep else qos_profile_sensor_data
         self.clock_pub = self.create_publisher(Clock, '/clock', CLOCK_QOS)
-        self.sensor_pubs = {i: self.create_publisher(LegSensors, f'leg_{i}/sensors', qos_profile_sensor_data)
-                            for i in LEGS}
-        self.imu_pub = self.create_publisher(Imu, 'imu', qos_profile_sensor_data)
-        self.odom_pub = self.create_publisher(Odometry, '/sim/truth/odom', qos_profile_sensor_data)
-        self.force_pubs = {i: self.create_publisher(WrenchStamped, f'/sim/truth/leg_{i}/foot_force',
-                                                    qos_profile_sensor_data) for i in LEGS}
-        self.sink_pub = self.create_publisher(Float64MultiArray, '/sim/truth/sinkage', qos_profile_sensor_data)
+        self.sensor_pubs = {i: self.create_publisher(LegSensors, f'leg_{i}/sensors', data_qos) for i in LEGS}
+        self.imu_pub = self.create_publisher(Imu, 'imu', data_qos)
+        self.odom_pub = self.create_publisher(Odometry, '/sim/truth/odom', data_qos)
+        self.force_pubs = {i: self.create_publisher(WrenchStamped, f'/sim/truth/leg_{i}/foot_force', data_qos)
+                           for i in LEGS}
+        self.sink_pub = self.create_publisher(Float64MultiArray, '/sim/truth/sinkage', data_qos)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        reliable = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
+        command_qos = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         for i in LEGS:
             self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self._on_valve(i, m),
-                                     reliable)
-        if self.lockstep:   # expect six legs and the body from the start; a silent one is dropped after 1 s
-            self.followers = {f'leg_{i}': [p['leg_control.servo_period'], 0.0, False] for i in LEGS}
-            self.followers['body'] = [p['body_control.period'], 0.0, False]
-            from mecant_msgs.msg import BodyState
-            self.create_subscription(BodyState, 'body/state', lambda m: self._follow(
-                'body', p['body_control.period'], m.header.stamp), reliable)
+                                     command_qos)
+        if self.lockstep and self.operator:
+            self.create_subscription(Joy, 'joy', self._on_joy, lockstep_qos())
         self.create_service(ResetSim, 'sim/reset', self._srv_reset)
         self.create_service(SimEvent, 'sim/event', self._srv_event)
-        self.get_logger().info(f'scenario {self.sim.scenario.name!r}, seed {seed}')
+        self.get_logger().info(f'scenario {self.sim.scenario.name!r}, seed {seed}'
+                               + (', lockstep' if self.lockstep else ''))
 
     # -- inputs -------------------------------------------------------------
     def _reject(self, why: str):
@@ -121,44 +122,43 @@ class SimulatorNode(Node):
             return self._reject(f'voltage: leg {topic_leg} sent {v}: not finite')
         if any(abs(x) > ValveCommand.VOLTAGE_LIMIT for x in v):
             return self._reject(f'voltage: leg {topic_leg} sent {v}: beyond +-{ValveCommand.VOLTAGE_LIMIT} V')
-        self.sim.set_valves(topic_leg, v)
         if self.lockstep:
-            self._follow(f'leg_{topic_leg}', self.p['leg_control.servo_period'], m.header.stamp)
+            self.heard.add(('valve', topic_leg))
+            self.valves.put(topic_leg, stamp_ns(m.header.stamp), v)
+        else:
+            self.sim.set_valves(topic_leg, v)
 
-    def _follow(self, name: str, period: float, stamp):
-        self.followers[name] = [period, stamp.sec + stamp.nanosec * 1e-9, True]
+    def _on_joy(self, m: Joy):
+        self.heard.add(('operator', 0))
+        self.joy_through = max(self.joy_through, stamp_ns(m.header.stamp))
 
-    def lagging(self) -> list[str]:
-        """Lockstep: controllers whose next output is due at (or before) sim time and not yet heard.
+    def _ready(self, t: int, give_up: bool) -> bool:
+        """Lockstep: may physics step on from ``t``? Writes the valve commands that act from ``t``."""
+        if (self.operator and self.sample.index(t) and self.joy_through < t and not give_up
+                and ('operator', 0) not in self.valves.inbox.absent):
+            self.valves.waiting_for = ('operator', 0)
+            return False
+        due = self.valves.due(t, give_up)
+        if due is None:
+            return False
+        for leg, u in due:
+            self.sim.set_valves(leg, u)
+        return True
 
-        The simulation stops at a follower's due instant, last stamp + period:
-        its timer then fires at exactly that sim time, on the sensors of that
-        instant, and its valve command acts from that instant on, as on the
-        machine and in the offline stack (a leg servo every 4th sample, 1.2.2).
-        Letting the simulation run on a tick or more past the due instant (the
-        1.5 ms tolerance before) made each servo fire 1-6 ms late on sensors up
-        to 5 ms old, a delay that walk_soft's touch-downs and the attitude loop
-        felt (docs/WALKING.md, Known problems 1). The stop is the first tick at
-        or past the due instant, and a follower whose timer fired late keeps
-        that phase, so the simulation never waits on a timer that is not due,
-        whatever the clock period.
-
-        One that stays silent is dropped (and logged): after 1 s of wall time
-        once it has been heard, after 30 s if it never was (process start-up).
-        """
-        t, now = self.sim.t, time.monotonic()
-        late = [n for n, (period, stamp, _) in self.followers.items() if t - stamp >= period - 1e-6]
-        if not late:
-            self._late_since = None
-            return late
-        if self._late_since is None:
-            self._late_since = now
-        for name in late:
-            heard = self.followers[name][2]
-            if now - self._late_since > (1.0 if heard else 30.0):
-                self.get_logger().warn(f'lockstep: {name} silent; not waiting for it until it speaks again')
-                del self.followers[name]
-        return late
+    def _waiting(self, now: float) -> None:
+        """Lockstep wait: after ``transport.timeout`` of wall time (30 s for a sender never heard: a
+        process starting up) go on without the missing sender, say so, and stop waiting for it
+        until it speaks again."""
+        if self._wait_since is None:
+            self._wait_since = now
+        who = self.valves.waiting_for
+        patience = self.timeout if who in self.heard else 30.0
+        if who is not None and now - self._wait_since > patience:
+            name = 'the operator' if who[0] == 'operator' else f'leg {who[1]}'
+            self._reject(f'lockstep: no message from {name} for {patience:g} s at t = '
+                         f'{to_s(self.sim.t_ns):.3f} s; going on without it until it speaks again')
+            self.valves.inbox.absent.add(who)
+            self._wait_since = None
 
     def _srv_reset(self, req, res):
         try:
@@ -187,19 +187,35 @@ class SimulatorNode(Node):
         return res
 
     # -- stepping -----------------------------------------------------------
-    def tick(self):
-        """One clock period of physics, then /clock (and the sensors when due)."""
-        self.sim.step(self.steps_per_tick)
-        self.tick_count += 1
-        stamp = _time_msg(self.sim.t)
-        self.clock_pub.publish(Clock(clock=stamp))
-        if self.tick_count % self.ticks_per_sample == 0:
-            self.publish_sensors(stamp)
-            self.sim.draw_forces()
-            if self.on_sample is not None:
-                self.on_sample(self.sim.t)
-        if self.tick_count % (100 * self.ticks_per_sample) == 0:
+    def _publish_instant(self) -> None:
+        """/clock when due, and at a sample instant the sensors, the truth and the hook (once each)."""
+        t = self.sim.t_ns
+        if t == self._published:
+            return
+        self._published = t
+        stamp = _time_msg(t)
+        if t % self.clock_ns == 0:
+            self.clock_pub.publish(Clock(clock=stamp))
+        k = self.sample.index(t)
+        if k is None:
+            return
+        if t % self.clock_ns:
+            self.clock_pub.publish(Clock(clock=stamp))
+        self.publish_sensors(stamp)
+        self.sim.draw_forces()
+        if k % 100 == 0:
             self.publish_diagnostics(stamp)
+        if self.on_sample is not None:
+            self.on_sample(self.sim.t)
+
+    def tick(self) -> bool:
+        """Publish what is due now, then one physics step; False (nothing stepped) while the
+        lockstep waits for a controller."""
+        self._publish_instant()
+        if self.lockstep and not self._ready(self.sim.t_ns, False):
+            return False
+        self.sim.step(1)
+        return True
 
     def start(self, duration: float = math.inf, real_time_factor: float = 1.0, batch: float = 0.01) -> Future:
         """Step the simulation from a wall timer of this node; the returned future completes after ``duration``.
@@ -207,49 +223,49 @@ class SimulatorNode(Node):
         Everything runs in the executor's thread (publishing from another
         thread can deadlock the EventsExecutor with in-process subscribers).
         Each timer call advances up to ``batch`` simulated seconds, stopping
-        early in lockstep when a controller lags; ``real_time_factor`` > 0
-        paces the simulation to wall time, 0 runs as fast as it goes.
+        early while the lockstep waits; ``real_time_factor`` > 0 paces the
+        simulation to wall time, 0 runs as fast as it goes.
         """
         self.done = Future()
-        end = self.sim.t + duration
+        end = self.sim.t_ns + (to_ns(duration) if math.isfinite(duration) else 1 << 62)
         start_wall, start_sim = time.monotonic(), self.sim.t
-        ticks = max(1, int(round(batch / self.p['sim.clock_period'])))
-        wall_clock = rclpy.clock.Clock(clock_type=rclpy.clock.ClockType.STEADY_TIME)
+        steps = max(1, int(round(batch / self.p['sim.physics_period'])))
 
         def step():
             if self.done.done():
                 return
-            for _ in range(ticks):
-                if self.sim.t >= end - 1e-9:
+            for _ in range(steps):
+                if self.sim.t_ns >= end:
+                    self._publish_instant()
                     self._stepper.cancel()
                     self.done.set_result(self.sim.t)
                     return
                 if real_time_factor > 0 and (self.sim.t - start_sim) / real_time_factor > time.monotonic() - start_wall:
                     return
-                if self.lockstep and self.lagging():
-                    self._remind(wall_clock)
+                if not self.tick():
+                    now = time.monotonic()
+                    self._remind(now)
+                    self._waiting(now)
                     return
-                self.tick()
+                self._wait_since = None
         period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
-        self._stepper = self.create_timer(period, step, clock=wall_clock)
+        self._stepper = self.create_timer(period, step, clock=rclpy.clock.Clock(
+            clock_type=rclpy.clock.ClockType.STEADY_TIME))
         return self.done
 
-    def _remind(self, wall_clock) -> None:
-        """While waiting for a lagging controller, repeat /clock and the sensors every 0.2 s of wall
-        time: a controller that joined after the last ones (slow discovery at start-up) has no
-        time and nothing to answer, and would otherwise be waited for in vain."""
-        now = wall_clock.now().nanoseconds * 1e-9
+    def _remind(self, now: float) -> None:
+        """While the lockstep waits, repeat /clock every 0.2 s of wall time, so that a node that
+        joined late (and follows sim time) learns the time."""
         if now - self._reminded < 0.2:
             return
         self._reminded = now
-        stamp = _time_msg(self.sim.t)
-        self.clock_pub.publish(Clock(clock=stamp))
-        self.publish_sensors(stamp)
+        self.clock_pub.publish(Clock(clock=_time_msg(self.sim.t_ns)))
 
     def advance(self, seconds: float):
-        """Lock-step: ``seconds`` of ticks without serving callbacks (tests spin in between)."""
-        for _ in range(int(round(seconds / self.p['sim.clock_period']))):
-            self.tick()
+        """``seconds`` of physics without serving callbacks (no lockstep: tests spin in between)."""
+        for _ in range(int(round(seconds / self.p['sim.physics_period']))):
+            self._publish_instant()
+            self.sim.step(1)
 
     def publish_sensors(self, stamp):
         for i, s in zip(LEGS, self.sim.sensors()):
@@ -261,7 +277,7 @@ class SimulatorNode(Node):
         imu = self.sim.imu(self.p['sim.sensor_period'])
         m = Imu(header=Header(stamp=stamp, frame_id='base_link'))
         o = m.orientation
-        o.x, o.y, o.z, o.w = _quat_from_roll_pitch(imu.roll, imu.pitch)
+        o.x, o.y, o.z, o.w = quaternion_from_roll_pitch(imu.roll, imu.pitch)
         ni, ng = self.sim.noise['inclinometer'], self.sim.noise['gyro']
         m.orientation_covariance = [ni ** 2, 0, 0, 0, ni ** 2, 0, 0, 0, 1e6]    # yaw unknown
         m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = imu.rate.tolist()
@@ -310,18 +326,29 @@ class SimulatorNode(Node):
         super().destroy_node()
 
 
-def spin_until(executor, future: Future) -> None:
-    """Serve callbacks until ``future`` is done (rclpy's EventsExecutor can hang in
-    ``spin_until_future_complete`` without a timeout, so it is called in 1 s slices)."""
-    while not future.done() and executor.context.ok():
-        executor.spin_until_future_complete(future, timeout_sec=1.0)
+def spin_until(executor, future: Future, stopping: list[bool] | None = None) -> None:
+    """Serve callbacks until ``future`` is done or ``stopping[0]`` is set (rclpy's EventsExecutor
+    can hang in ``spin_until_future_complete`` without a timeout, so it is called in slices)."""
+    while not future.done() and executor.context.ok() and not (stopping and stopping[0]):
+        executor.spin_until_future_complete(future, timeout_sec=0.2)
 
 
-def main(args=None) -> None:
+USAGE = """usage: mecant_sim [--gui] [--ros-args -p scenario:=NAME -p seed:=N -p lockstep:=true
+                  -p real_time_factor:=1.0 -p duration:=S ...]
+
+The MECANT I simulator: PyBullet physics and the hydraulic actuators at 1 kHz,
+/clock, sensors and IMU at 100 Hz, the truth under /sim/truth; valve commands in."""
+
+
+def main(args=None) -> int:
     """``mecant_sim [--gui] [--ros-args ...]``; headless unless ``--gui``."""
     argv = list(sys.argv if args is None else args)
+    if wants_help(argv):
+        print(USAGE)
+        return 0
     gui = '--gui' in argv
-    rclpy.init(args=[a for a in argv if a != '--gui'])
+    stopping = stop_on_signals()
+    rclpy.init(args=[a for a in argv if a != '--gui'], signal_handler_options=SignalHandlerOptions.NO)
     from rclpy.experimental import EventsExecutor
     from rclpy.parameter import Parameter
     node = None
@@ -333,14 +360,18 @@ def main(args=None) -> None:
             description='stop after this much simulated time [s] (0 = run until stopped)', read_only=True)).value
         executor = EventsExecutor()
         executor.add_node(node)
-        spin_until(executor, node.start(duration or math.inf, rtf))
+        spin_until(executor, node.start(duration or math.inf, rtf), stopping)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except (ParameterError, ScenarioError) as exc:
+        print(f'mecant_sim: {exc}', file=sys.stderr)
+        return 2
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    return 0
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

@@ -34,7 +34,7 @@ from .hydraulics import ActuatorParams, HydraulicModel, quantize
 from .scenario import Scenario, load_scenario
 from .terrain import FootContact
 
-__all__ = ['Simulation', 'LegSample', 'ImuSample', 'Truth']
+__all__ = ['Simulation', 'LegSample', 'ImuSample', 'Truth', 'quaternion_from_roll_pitch']
 
 GRAVITY = 9.81
 LINK_MASS_SHARE = (0.5, 0.33, 0.17)   # leg mass on the yaw, radial and vertical links. est.
@@ -71,6 +71,12 @@ class Truth:
     altitude: float            # body origin above the floor z = 0 [m]
 
 
+def quaternion_from_roll_pitch(roll: float, pitch: float) -> tuple[float, float, float, float]:
+    """x, y, z, w of the orientation with ``roll`` and ``pitch`` [rad] and yaw 0 (the IMU message's)."""
+    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2)
+    return sr * cp, cr * sp, -sr * sp, cr * cp
+
+
 def _rot(q) -> np.ndarray:
     return np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
 
@@ -81,6 +87,7 @@ class Simulation:
     def __init__(self, p: dict, scenario: Scenario | str = 'flat', seed: int = 0, gui: bool = False):
         self.p = p
         self.dt = p['sim.physics_period']
+        self.dt_ns = int(round(self.dt * 1e9))
         self.gui = gui
         self.bc = bullet_client.BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
         self.geo = K.LegGeometry.from_params(p)
@@ -103,6 +110,7 @@ class Simulation:
         self.ripple_phase = self.rng.uniform(0, 2 * np.pi, 37)
         self.terrain = s.terrain
         self.t = 0.0
+        self.steps = 0                         # physics steps since the reset: t_ns = steps x dt
         self.contacts = [FootContact() for _ in range(6)]
         self.foot_force = np.zeros((6, 3))
         self.pushes: list[tuple[np.ndarray, np.ndarray, float]] = []   # (force, offset, until)
@@ -257,6 +265,8 @@ class Simulation:
 
     def release_support(self, leg: int) -> str:
         """Take away the support under leg ``leg`` (fork lift, 6.2); returns the patch name."""
+        if leg not in range(1, 7):
+            raise ValueError(f'leg_id: {leg} is not a leg (1..6)')
         foot = self.truth().foot_position[leg - 1]
         for patch in self.terrain.patches:
             if patch.kind == 'support' and not patch.released and (
@@ -315,6 +325,12 @@ class Simulation:
         self._apply_push_and_rope()
         bc.stepSimulation()
         self.t += dt
+        self.steps += 1
+
+    @property
+    def t_ns(self) -> int:
+        """Simulated time in integer nanoseconds: the stamp of everything published now."""
+        return self.steps * self.dt_ns
 
     def voltage_now(self) -> np.ndarray:
         """Valve voltages after the DA converters; a valve without a fresh command is closed."""
