@@ -94,10 +94,10 @@ def multi_process(args):
 
     from mecant_bringup.processes import start_graph, stop_graph
     from mecant_msgs.msg import LegSensors, ValveCommand
-    procs, _ = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=1.0, quiet=True)
-    names = list(procs)
-    procs = list(procs.values())
-    rclpy.init()
+    graph, domain = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=1.0, quiet=True)
+    names = list(graph)
+    procs = list(graph.values())
+    rclpy.init(domain_id=domain)
     node = Node('bench_probe', parameter_overrides=[Parameter('use_sim_time', value=True)])
     sent: dict[float, float] = {}
     lat: list[float] = []
@@ -123,7 +123,7 @@ def multi_process(args):
         sim_s, wall = clock() - t0, time.monotonic() - w0
         cpu = {n: proc_cpu(p.pid) - cpu0[n] for n, p in zip(names, procs)}
     finally:
-        stop_graph(dict(zip(names, procs)))
+        stop_graph(graph)
         node.destroy_node()
         rclpy.try_shutdown()
     return wall * args.seconds / max(sim_s, 1e-9), cpu, lat

@@ -5,7 +5,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import Imu
 
-from harness import sim_time_overrides
+from mecant_bringup.testing import sim_time_overrides
 from mecant_body_ctrl.node import BodyControllerNode
 from mecant_leg_ctrl import kinematics as K
 from mecant_leg_ctrl import params
@@ -18,7 +18,8 @@ HIPS = np.asarray(P['machine.hip_positions']).reshape(6, 3)
 
 
 @pytest.fixture
-def rig(graph):
+def rig(mecant_nodes):
+    graph = mecant_nodes
     body = graph.add(BodyControllerNode(context=graph.context, parameter_overrides=sim_time_overrides()))
     io = graph.node('io')
     got = {'cmd': {}, 'wrench': [], 'diag': []}

@@ -18,7 +18,8 @@ def leg(i):
 
 
 @pytest.fixture
-def machine(processes):
+def machine(mecant_processes):
+    processes = mecant_processes
     """Six legs, the body and the simulator (forklift scenario, real time) as eight processes."""
     for i in range(1, 7):
         processes.start(f'leg_{i}', leg(i))

@@ -46,7 +46,8 @@ SERVICES = [S.SetBodyMode, S.SetAltitude, S.SetDistributionMethod, S.ResetSim, S
 
 
 @pytest.mark.parametrize('cls', MESSAGES, ids=lambda c: c.__name__)
-def test_message_round_trip(graph, cls):
+def test_message_round_trip(mecant_nodes, cls):
+    graph = mecant_nodes
     node = graph.node('rt_' + cls.__name__.lower())
     got = []
     node.create_subscription(cls, 'rt', got.append, QoSProfile(depth=10))
@@ -59,7 +60,8 @@ def test_message_round_trip(graph, cls):
 
 
 @pytest.mark.parametrize('cls', SERVICES, ids=lambda c: c.__name__)
-def test_service_round_trip(graph, cls):
+def test_service_round_trip(mecant_nodes, cls):
+    graph = mecant_nodes
     node = graph.node('srv_' + cls.__name__.lower())
 
     def handle(request, response):
@@ -105,7 +107,8 @@ PUBLISHER = textwrap.dedent('''
 ''')
 
 
-def test_message_between_two_processes(processes):
+def test_message_between_two_processes(mecant_processes):
+    processes = mecant_processes
     """A mecant_msgs message crosses between OS processes over DDS on loopback."""
     import rclpy
     from rclpy.context import Context

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 
-from harness import sim_time_overrides
+from mecant_bringup.testing import sim_time_overrides
 from mecant_leg_ctrl import params
 from mecant_leg_ctrl.node import LegControllerNode
 from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
@@ -16,7 +16,8 @@ AREA_B = np.array([*P['hydraulics.area_b'], P['hydraulics.rot_displacement']])
 
 
 @pytest.fixture
-def rig(graph):
+def rig(mecant_nodes):
+    graph = mecant_nodes
     node = graph.add(LegControllerNode(2, context=graph.context, parameter_overrides=sim_time_overrides()))
     io = graph.node('io')
     got = {'valve': [], 'state': [], 'diag': []}

@@ -10,7 +10,7 @@ import pytest
 from rosbags.rosbag2 import Reader
 from std_msgs.msg import String
 
-from harness import isolated_env
+from mecant_bringup.testing import isolated_env, lease_domain
 from mecant_bringup.recorder import BagRecorder, typestore
 from mecant_msgs.msg import LegState
 
@@ -25,7 +25,8 @@ def read_all(path):
     return out
 
 
-def test_in_process_recorder_writes_custom_types_unchanged(graph, tmp_path):
+def test_in_process_recorder_writes_custom_types_unchanged(mecant_nodes, tmp_path):
+    graph = mecant_nodes
     node = graph.node('rec')
     pub = node.create_publisher(LegState, 'leg_3/state', 10)
     rec = BagRecorder(node, tmp_path / 'bag', ['/leg_3/state'])
@@ -42,16 +43,12 @@ def test_in_process_recorder_writes_custom_types_unchanged(graph, tmp_path):
     assert msgs[-1][1].actuator_force[1] == 19.0 and msgs[-1][1].leg_id == 3
 
 
-def _publisher_env():
-    domain = 150 + os.getpid() % 50
-    return domain, isolated_env(domain)
-
-
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGKILL])
 def test_a_recording_survives_its_recorder_being_stopped(tmp_path, sig):
     import rclpy
     from rclpy.context import Context
-    domain, env = _publisher_env()
+    lease = lease_domain()
+    domain, env = lease.domain_id, isolated_env(lease.domain_id)
     bag = tmp_path / 'run'
     proc = subprocess.Popen([sys.executable, str(SCRIPTS / 'record.py'), str(bag), '/chatter'], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -76,6 +73,7 @@ def test_a_recording_survives_its_recorder_being_stopped(tmp_path, sig):
     finally:
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
+        lease.release()
     if sig == signal.SIGINT:
         assert '/chatter' in out and 'recorded' in out
         got = read_all(bag)

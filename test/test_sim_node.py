@@ -10,14 +10,15 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu
 from std_msgs.msg import Float64MultiArray
 
-from harness import sim_time_overrides
+from mecant_bringup.testing import sim_time_overrides
 from mecant_msgs.msg import LegSensors, ValveCommand
 from mecant_msgs.srv import ResetSim, SimEvent
 from mecant_sim.node import SimulatorNode
 
 
 @pytest.fixture
-def rig(sim_graph):
+def rig(mecant_clocked_nodes):
+    sim_graph = mecant_clocked_nodes
     g = sim_graph
     node = g.add(SimulatorNode(context=g.context))
     io = g.node('io', parameter_overrides=sim_time_overrides())

@@ -79,3 +79,9 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   done
   echo "$want" > "$stamp"
 fi
+
+# --- activating the venv gives the whole environment ------------------------------
+# (ROS 2, mecant_msgs, the console scripts): `source .venv/bin/activate` is enough to
+# use the packages, e.g. for your own tests with the mecant pytest plugin.
+hook="source \"$repo/tools/env.sh\"   # mecant: ROS 2 and mecant_msgs"
+grep -qF "$hook" "$venv/bin/activate" || echo "$hook" >> "$venv/bin/activate"

@@ -1,4 +1,4 @@
-"""ament_python package mecant_sim; the version is read from package.xml (one place)."""
+"""ament_python package mecant_bringup; the version is read from package.xml (one place)."""
 import glob
 import re
 
@@ -24,8 +24,7 @@ setup(
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={
-        'console_scripts': [
-
-        ],
+        'console_scripts': [],
+        'pytest11': ['mecant = mecant_bringup.pytest_plugin'],
     },
 )

@@ -25,7 +25,7 @@ from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
 from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
-from mecant_leg_ctrl.timing import NS, stamp_ns, to_ns, to_s
+from mecant_leg_ctrl.timing import NS, Patience, stamp_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
@@ -61,7 +61,7 @@ class BodyControllerNode(Node):
         self.core = BodyController(p)
         self.schedule = BodyLockstep(p, operator)
         self.timeout = p['transport.timeout']
-        self._wait_since: float | None = None
+        self.patience = Patience()
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.legs: dict[int, LegInput] = {}
@@ -205,21 +205,19 @@ class BodyControllerNode(Node):
             b, legs, attitude, operator = ready
             self.legs, self.operator = legs, operator
             self._cycle(to_s(b), legs, attitude, operator, Time(sec=b // NS, nanosec=b % NS))
-            self._wait_since, give_up = None, False
+            give_up = False
 
     def _watchdog(self) -> None:
         """Lockstep: a leg state or operator message missing for ``transport.timeout`` of wall time
         is given up on (and said); the simulator's IMU sample is the time and is always waited for."""
         who = self.schedule.waiting_for
-        if who is None or who[0] == 'sensor':
-            self._wait_since = None
-            return
-        now = time.monotonic()
-        heard = self.schedule.joy_through >= 0 if who[0] == 'operator' else who in self.schedule.inbox.boxes
+        if who is not None and who[0] == 'sensor':
+            who = None
+        heard = who is not None and (self.schedule.joy_through >= 0 if who[0] == 'operator'
+                                     else who in self.schedule.inbox.boxes)
         patience = self.timeout if heard else 30.0       # a sender never heard may still be starting up
-        if self._wait_since is None:
-            self._wait_since = now
-        elif now - self._wait_since > patience:
+        if self.patience.waited(who, time.monotonic()) > patience:
+            self.patience.reset()
             name = 'the operator' if who[0] == 'operator' else f'leg {who[1]}'
             self._reject(f'lockstep: nothing from {name} for {patience:g} s; going on without it')
             self.schedule.inbox.absent.add(who)

@@ -3,7 +3,7 @@
 :func:`start_graph` starts six leg controllers, the body controller and
 the simulator, all in the deterministic lockstep (so the simulator waits
 for them), with this interpreter, on an isolated DDS domain with localhost
-discovery, and points this process at the same domain;
+discovery;
 :func:`stop_graph` stops them with SIGINT (SIGKILL after 10 s).
 """
 from __future__ import annotations
@@ -27,18 +27,21 @@ def _module(name: str) -> list[str]:
 
 
 def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_factor: float = 0.0,
-                gui: bool = False, quiet: bool = False, operator: bool = False,
+                gui: bool = False, quiet: bool = False, operator: bool = False, domain_id: int | None = None,
                 overrides: dict[str, object] | None = None) -> tuple[dict[str, subprocess.Popen], int]:
     """Start the eight processes in lockstep; returns ({name: process}, DDS domain id).
 
     ``overrides`` (parameter name -> value) go to every process; each node
     takes the ones it declares. ``operator``: a run driver in this process
-    will play the operator (``lockstep_operator``).
+    will play the operator (``lockstep_operator``). Without ``domain_id`` a free one is leased
+    (:func:`mecant_bringup.testing.lease_domain`) until :func:`stop_graph`.
     """
     from .graph import lockstep_parameters
-    domain = 100 + os.getpid() % 100
-    os.environ.update(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    env = dict(os.environ)
+    from .testing import lease_domain
+    lease = lease_domain() if domain_id is None else None
+    domain = lease.domain_id if lease is not None else domain_id
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')   # this process, too, stays on the host
+    env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
     out = subprocess.DEVNULL if quiet else None
     args = ['-p', 'use_sim_time:=true']
     for k, v in {**lockstep_parameters(seed, operator), **(overrides or {})}.items():
@@ -53,7 +56,12 @@ def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_fact
          '-p', f'gui:={str(gui).lower()}',
          '-p', 'sim.clock_period:=0.005', *args[2:]],   # 200 Hz /clock: every process pays for every tick
         env=env, stdout=out, stderr=out)
+    if lease is not None:
+        _leases[id(procs)] = lease
     return procs, domain
+
+
+_leases: dict = {}
 
 
 def stop_graph(procs: dict[str, subprocess.Popen]) -> None:
@@ -65,6 +73,9 @@ def stop_graph(procs: dict[str, subprocess.Popen]) -> None:
             p.wait(10)
         except subprocess.TimeoutExpired:
             p.kill()
+    lease = _leases.pop(id(procs), None)
+    if lease is not None:
+        lease.release()
 
 
 def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
@@ -82,10 +93,10 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     from .driver import RunDriver
     from .recorder import BagRecorder
     duration = duration or run.duration
-    procs, _ = start_graph(run.scenario, duration + 0.5, seed=seed, real_time_factor=real_time_factor, gui=gui,
-                           overrides=overrides, operator=True)
+    procs, domain = start_graph(run.scenario, duration + 0.5, seed=seed, real_time_factor=real_time_factor, gui=gui,
+                                overrides=overrides, operator=True)
     context = rclpy.Context()
-    rclpy.init(context=context)
+    rclpy.init(context=context, domain_id=domain)
     node = Node('run_driver', context=context, parameter_overrides=[Parameter('use_sim_time', value=True)])
     ex = SingleThreadedExecutor(context=context)   # the EventsExecutor busy-spins under sim time
     ex.add_node(node)

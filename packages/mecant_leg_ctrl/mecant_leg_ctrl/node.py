@@ -30,7 +30,7 @@ from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 from .leg import Command, LegController, Reading
 from .lockstep import LegLockstep
 from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
-from .timing import NS, stamp_ns, to_s
+from .timing import NS, Patience, stamp_ns, to_s
 
 PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
 
@@ -51,7 +51,7 @@ class LegControllerNode(Node):
         self.core = LegController(p, self.leg_id)
         self.schedule = LegLockstep(p, self.leg_id)
         self.timeout = 1.5 * p['transport.timeout']     # longer than the body waits for a silent leg
-        self._wait_since: float | None = None
+        self.patience = Patience()
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.readings: list[Reading] = []       # the latest two: now and ~10 ms earlier (Eq. 72)
@@ -118,18 +118,16 @@ class LegControllerNode(Node):
         while (ready := self.schedule.next(give_up)) is not None:
             s, reading, earlier, command = ready
             self._cycle(to_s(s), reading, earlier, command, Time(sec=s // NS, nanosec=s % NS))
-            self._wait_since, give_up = None, False
+            give_up = False
 
     def _watchdog(self):
         """Lockstep: an input missing for ``transport.timeout`` of wall time is given up on (and said)."""
-        if self.schedule.waiting_for is None or self.schedule.waiting_for[0] != 'command':
-            self._wait_since = None      # waiting for the simulator's time is not a fault
-            return
-        now = time.monotonic()
-        patience = self.timeout if self.schedule.waiting_for in self.schedule.inbox.boxes else 30.0
-        if self._wait_since is None:
-            self._wait_since = now
-        elif now - self._wait_since > patience:
+        who = self.schedule.waiting_for
+        if who is not None and who[0] != 'command':
+            who = None                   # waiting for the simulator's time is not a fault
+        patience = self.timeout if who in self.schedule.inbox.boxes else 30.0
+        if self.patience.waited(who, time.monotonic()) > patience:
+            self.patience.reset()
             self._reject(f'lockstep: no body command for {patience:g} s; going on without it (the leg holds)')
             self.schedule.inbox.absent.add(self.schedule.waiting_for)
             self._advance(give_up=True)

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ['NS', 'HOPS', 'to_ns', 'to_s', 'stamp_ns', 'Grid', 'Transport', 'Inbox', 'grids']
+__all__ = ['NS', 'HOPS', 'to_ns', 'to_s', 'stamp_ns', 'Grid', 'Transport', 'Inbox', 'Patience', 'grids']
 
 NS = 1_000_000_000
 HOPS = ('sensor', 'valve', 'state', 'command')   # sim -> legs and body, leg -> valves, leg -> body, body -> leg
@@ -141,3 +141,27 @@ class Inbox:
             return False, s, None
         older = [k for k in box if k < s]
         return True, (max(older) if older else None), (box[max(older)] if older else None)
+
+
+class Patience:
+    """How long a lockstep node has waited for one sender [s of wall time], counted only while it
+    is served: a gap of more than ``gap`` between two looks (nobody spun the node, e.g. a test
+    between two steps) starts the count again."""
+
+    def __init__(self, gap: float = 0.5):
+        self.gap = gap
+        self.who = None
+        self.since = self.last = 0.0
+
+    def waited(self, who, now: float) -> float:
+        """Seconds waited for ``who`` (None: not waiting) as of wall time ``now``."""
+        if who is None:
+            self.who = None
+            return 0.0
+        if who != self.who or now - self.last > self.gap:
+            self.who, self.since = who, now
+        self.last = now
+        return now - self.since
+
+    def reset(self) -> None:
+        self.who = None

@@ -40,7 +40,7 @@ from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
 
 from mecant_leg_ctrl.params import ParameterError
 from mecant_leg_ctrl.ros_params import declare_machine_parameters, lockstep_qos, stop_on_signals, wants_help
-from mecant_leg_ctrl.timing import NS, grids, stamp_ns, to_ns, to_s
+from mecant_leg_ctrl.timing import NS, Patience, grids, stamp_ns, to_ns, to_s
 from mecant_msgs.msg import LegSensors, ValveCommand
 from mecant_msgs.srv import ResetSim, SimEvent
 
@@ -84,7 +84,7 @@ class SimulatorNode(Node):
         self.heard: set[tuple[str, int]] = set()
         self._published = -1             # t_ns whose outputs are out
         self._reminded = -math.inf
-        self._wait_since: float | None = None
+        self.patience = Patience()
         self._stepper = None
         self.done = None
         self.on_sample = None           # optional hook called after each sensor sample with the sim time
@@ -149,16 +149,14 @@ class SimulatorNode(Node):
         """Lockstep wait: after ``transport.timeout`` of wall time (30 s for a sender never heard: a
         process starting up) go on without the missing sender, say so, and stop waiting for it
         until it speaks again."""
-        if self._wait_since is None:
-            self._wait_since = now
         who = self.valves.waiting_for
         patience = self.timeout if who in self.heard else 30.0
-        if who is not None and now - self._wait_since > patience:
+        if self.patience.waited(who, now) > patience:
+            self.patience.reset()
             name = 'the operator' if who[0] == 'operator' else f'leg {who[1]}'
             self._reject(f'lockstep: no message from {name} for {patience:g} s at t = '
                          f'{to_s(self.sim.t_ns):.3f} s; going on without it until it speaks again')
             self.valves.inbox.absent.add(who)
-            self._wait_since = None
 
     def _srv_reset(self, req, res):
         try:
@@ -247,7 +245,6 @@ class SimulatorNode(Node):
                     self._remind(now)
                     self._waiting(now)
                     return
-                self._wait_since = None
         period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
         self._stepper = self.create_timer(period, step, clock=rclpy.clock.Clock(
             clock_type=rclpy.clock.ClockType.STEADY_TIME))
