@@ -1,7 +1,8 @@
 """The MECANT I graph in one process: simulator, six leg controllers, body controller.
 
 :class:`MachineGraph` is the in-process equivalent of launching the three
-console scripts: one rclpy context (own DDS domain if asked), one
+console scripts: one rclpy context on a DDS domain of its own (leased,
+:func:`mecant_bringup.testing.lease_domain`, unless one is given), one
 EventsExecutor serving every node, the simulator's physics stepped by a
 wall timer of the simulator node (``SimulatorNode.start``). The graph runs
 in the deterministic lockstep of :mod:`mecant_leg_ctrl.timing`: every
@@ -55,9 +56,11 @@ class MachineGraph:
 
     def __init__(self, scenario: str = 'flat', seed: int = 0, gui: bool = False, domain_id: int | None = None,
                  overrides: dict[str, object] | None = None, run: Run | None = None):
+        from .testing import lease_domain
+        self._lease = lease_domain() if domain_id is None else None     # never the default domain: runs
+        self.domain_id = self._lease.domain_id if self._lease is not None else domain_id   # side by side
         self.context = Context()
-        kw = {} if domain_id is None else {'domain_id': domain_id}
-        rclpy.init(context=self.context, **kw)
+        rclpy.init(context=self.context, domain_id=self.domain_id)
         self.executor = EventsExecutor(context=self.context)
         scenario = run.scenario if run is not None else scenario
         common = {**lockstep_parameters(seed, run is not None), **(overrides or {})}
@@ -125,6 +128,8 @@ class MachineGraph:
             n.destroy_node()
         self.executor.shutdown()
         rclpy.try_shutdown(context=self.context)
+        if self._lease is not None:
+            self._lease.release()
 
     def __enter__(self):
         return self
