@@ -14,7 +14,7 @@ demo: setup
 	@source tools/env.sh && python scripts/run_scenario.py $(SCENARIO) $(ARGS)
 
 test: setup
-	@source tools/env.sh && python -m pytest -n 2 $(PYTEST_ARGS)
+	@source tools/env.sh && ruff check . && python -m pytest -n 2 $(PYTEST_ARGS)
 
 bench: setup
 	@source tools/env.sh && for b in scripts/bench_*.py; do python $$b || exit 1; done

@@ -119,9 +119,9 @@ def main():
     print('Table 3 (compensation for decrease / increase of |F|) [N], ours vs thesis:')
     names = ('x small', 'small', 'medium', 'large')
     for row, name in enumerate(names):
-        s, l, ts, tl = (v[2 * row:2 * row + 2] for v in (small, large, THESIS_SMALL, THESIS_LARGE))
+        s, lg, ts, tl = (v[2 * row:2 * row + 2] for v in (small, large, THESIS_SMALL, THESIS_LARGE))
         print(f'  {name:8s} change < limit {s[0]:6.0f} / {s[1]:6.0f}   (thesis {ts[0]:5.0f} / {ts[1]:5.0f})'
-              f'   change > limit {l[0]:6.0f} / {l[1]:6.0f}   (thesis {tl[0]:5.0f} / {tl[1]:5.0f})')
+              f'   change > limit {lg[0]:6.0f} / {lg[1]:6.0f}   (thesis {tl[0]:5.0f} / {tl[1]:5.0f})')
     print(f'tuned in {time.perf_counter() - t0:.0f} s')
     if not args.dry_run:
         values = {'pi_table_gain': gains, 'ff_small_change': small, 'ff_large_change': large}

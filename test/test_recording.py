@@ -1,5 +1,4 @@
 """Recording: bags are readable after Ctrl-C, recoverable after SIGKILL, and carry custom types."""
-import os
 import pathlib
 import signal
 import subprocess

@@ -5,6 +5,7 @@ import pytest
 
 from mecant_bringup.testing import Machine, MachineTimeout, lease_domain
 from mecant_msgs.msg import BodyState, LegState
+from mecant_msgs.srv import SetDistributionMethod
 
 
 def test_stepping_in_pieces_is_the_same_run_as_in_one_go():
@@ -33,6 +34,8 @@ def test_events_act_at_the_next_instant_and_run_until_names_the_time_when_it_run
             m.run_until(lambda: abs(m.body_state.roll) > math.radians(30), sim_timeout=0.3)
         with pytest.raises(ValueError, match='one of altitude'):
             m.event(fly=True)
+        answer = m.call('body/set_distribution_method', SetDistributionMethod.Request(method=2, plane=0))
+        assert answer.success and 'qp' in answer.message
 
 
 def test_the_processes_variant_is_the_same_machine():

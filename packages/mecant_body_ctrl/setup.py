@@ -1,5 +1,4 @@
 """ament_python package mecant_body_ctrl; the version is read from package.xml (one place)."""
-import glob
 import re
 
 from setuptools import find_packages, setup

@@ -93,7 +93,8 @@ def pseudoinverse(feet, wrench) -> np.ndarray:
 # --- two-phase closed form ------------------------------------------------------
 
 def plane_rotation(normal) -> np.ndarray:
-    """P (Eq. 54, rotation theta about Y after alpha about X) whose optimisation XY plane is perpendicular to ``normal`` (P @ normal ∥ +z).
+    """P (Eq. 54, rotation theta about Y after alpha about X) whose optimisation XY plane is
+    perpendicular to ``normal`` (P @ normal ∥ +z).
 
     The thesis gives the plane's inclination angles (Eq. 56-57: theta =
     atan(Fx/Fz), alpha = -atan(Fy/Fz)); the rotation that takes body vectors

@@ -24,7 +24,7 @@ from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
-from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
+from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
 from mecant_leg_ctrl.timing import NS, Patience, stamp_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
@@ -85,7 +85,7 @@ class BodyControllerNode(Node):
         self.create_service(SetAltitude, 'body/set_altitude', self._srv_altitude)
         self.create_service(LiftLegs, 'body/lift_legs', self._srv_lift)
         if self.lockstep:
-            self.create_timer(0.1, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
         else:
             self.create_timer(p['body_control.period'], self._tick)
 
@@ -189,7 +189,7 @@ class BodyControllerNode(Node):
         return self._answer(res, action)
 
     def _srv_lift(self, req, res):
-        return self._answer(res, lambda: self.core.lift_legs(list(req.legs), {i: l.foot for i, l in self.legs.items()}))
+        return self._answer(res, lambda: self.core.lift_legs(list(req.legs), {i: leg.foot for i, leg in self.legs.items()}))
 
     # --- the cycle ---------------------------------------------------------------
     def _tick(self) -> None:
@@ -208,8 +208,11 @@ class BodyControllerNode(Node):
             give_up = False
 
     def _watchdog(self) -> None:
-        """Lockstep: a leg state or operator message missing for ``transport.timeout`` of wall time
-        is given up on (and said); the simulator's IMU sample is the time and is always waited for."""
+        """Lockstep: an input that waits in a subscription is taken (``drain``); a leg state or
+        operator message missing for ``transport.timeout`` of wall time is given up on (and said);
+        the simulator's IMU sample is the time and is always waited for."""
+        if self.schedule.waiting_for is not None and drain(self):
+            return
         who = self.schedule.waiting_for
         if who is not None and who[0] == 'sensor':
             who = None

@@ -220,7 +220,7 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
     c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
     # Lifting leg 1 would leave 2, 5, 6, with the centre of gravity on the edge of their triangle.
     c.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
-    out = c.step(t + 0.033, {i: LegInput(l.foot, l.joints, t + 0.033, l.contact) for i, l in legs.items()},
+    out = c.step(t + 0.033, {i: LegInput(g.foot, g.joints, t + 0.033, g.contact) for i, g in legs.items()},
                  0.0, 0.0, np.zeros(3), Operator())
     assert 1 not in c.gait.swings and 1 not in c.lifted
     assert out.forces[1][2] > 1000.0

@@ -1,7 +1,8 @@
 """The run driver: a run file's operator actions played through the graph's ROS interfaces.
 
 :class:`RunDriver` is the scripted operator of the lockstep. At every sensor
-sample instant ``T`` (learnt from ``/clock``) it waits until the body
+sample instant ``T`` (learnt from the IMU sample stamped ``T``: reliable,
+unlike the depth-1 ``/clock``) it waits until the body
 controller has reported every cycle before ``T`` (``body/state``), makes the
 service calls the run has at ``T`` (``body/set_mode``, ``body/set_altitude``,
 ``body/lift_legs``, ``sim/event``), waits for their answers and then sends
@@ -12,12 +13,13 @@ effect at the same instant in every run and every deployment.
 """
 from __future__ import annotations
 
-from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import Joy
+import time
 
-from mecant_leg_ctrl.ros_params import lockstep_qos
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sensor_msgs.msg import Imu, Joy
+
+from mecant_leg_ctrl.ros_params import drain, lockstep_qos
 from mecant_leg_ctrl.timing import NS, grids, stamp_ns, to_s
 from mecant_msgs.msg import BodyState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SimEvent
@@ -25,10 +27,6 @@ from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SimEvent
 from .runs import MODES, Run, RunScript, describe
 
 __all__ = ['RunDriver']
-
-CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE,
-                       history=HistoryPolicy.KEEP_LAST)
-
 
 class RunDriver:
     """Plays a :class:`Run` from a helper ``node`` (following sim time) in lockstep with the graph."""
@@ -39,7 +37,7 @@ class RunDriver:
         g = grids(p)
         self.sample, self.body = g['sample'], g['body']
         self.k = 1                   # next sample instant to play
-        self.clock = 0               # latest /clock [ns]
+        self.clock = 0               # latest sample instant the simulator has published [ns]
         self.body_through = -1       # latest body/state stamp [ns]
         self.calls = 0               # service calls of the current instant not yet answered
         self.fired = False           # the current instant's calls are made
@@ -49,21 +47,29 @@ class RunDriver:
                         'mode': node.create_client(SetBodyMode, 'body/set_mode'),
                         'lift': node.create_client(LiftLegs, 'body/lift_legs'),
                         'sim': node.create_client(SimEvent, 'sim/event')}
-        node.create_subscription(Clock, '/clock', self._on_clock, CLOCK_QOS)
+        node.create_subscription(Imu, 'imu', self._on_sample, lockstep_qos())
         node.create_subscription(BodyState, 'body/state', self._on_body, lockstep_qos())
+        self._since = time.monotonic()
+        node.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     @property
     def t(self) -> float:
         """The latest instant fully played [s]."""
         return to_s(self.sample.at(self.k - 1))
 
-    def _on_clock(self, m: Clock) -> None:
-        self.clock = max(self.clock, stamp_ns(m.clock))
+    def _on_sample(self, m: Imu) -> None:
+        self.clock = max(self.clock, stamp_ns(m.header.stamp))
         self._advance()
 
     def _on_body(self, m: BodyState) -> None:
         self.body_through = max(self.body_through, stamp_ns(m.header.stamp))
         self._advance()
+
+    def _watchdog(self) -> None:
+        """Take what waits in the driver's subscriptions (:func:`~mecant_leg_ctrl.ros_params.drain`)
+        once it has made no progress for a moment."""
+        if time.monotonic() - self._since > 0.02:
+            drain(self.node, ('/imu', '/body/state'))
 
     def _advance(self) -> None:
         if self.k == 1 and not all(c.service_is_ready() for c in self.clients.values()):
@@ -83,6 +89,7 @@ class RunDriver:
             m = Joy(axes=axes, buttons=buttons)
             m.header.stamp.sec, m.header.stamp.nanosec = t // NS, t % NS
             self.joy_pub.publish(m)
+            self._since = time.monotonic()
             self.k += 1
             self.fired = False
 

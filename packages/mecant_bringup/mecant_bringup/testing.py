@@ -143,6 +143,7 @@ class Machine:
         self.bag = pathlib.Path(bag) if bag is not None else None
         self._history = history
         self._topics: dict[str, deque] = {}
+        self._clients: dict = {}
         self._lease = lease_domain()
         self.domain_id = self._lease.domain_id
         self._closed = False
@@ -301,6 +302,31 @@ class Machine:
     def joy(self, axes: Iterable[float], buttons: Iterable[int]) -> None:
         """Hold this joystick from the next sample instant on (sensor_msgs/Joy axes, buttons)."""
         self.driver.script.joy_script.append({'t': self.t, 'axes': list(axes), 'buttons': list(buttons)})
+
+    def call(self, service: str, request, timeout: float = 10.0):
+        """Call one of the graph's services directly (``'body/set_distribution_method'``, a request
+        of its type) and return the response. Unlike :meth:`event` it acts when it arrives, not at
+        a set instant: use it for what does not change the motion, or accept that it is not
+        repeatable to the bit."""
+        from mecant_msgs import srv
+        types = {'body/set_mode': srv.SetBodyMode, 'body/set_altitude': srv.SetAltitude,
+                 'body/set_distribution_method': srv.SetDistributionMethod, 'body/lift_legs': srv.LiftLegs,
+                 'sim/event': srv.SimEvent, 'sim/reset': srv.ResetSim}
+        name = service.lstrip('/')
+        if name not in types:
+            raise KeyError(f'{service}: not a service of the graph ({", ".join(types)})')
+        client = self._clients.get(name) or self._clients.setdefault(name, self.node.create_client(types[name], name))
+        end = time.monotonic() + timeout
+        while not client.service_is_ready():
+            if time.monotonic() > end:
+                raise MachineTimeout(f'{service}: no server within {timeout:g} s')
+            self._executor.spin_once(timeout_sec=0.01)
+        future = client.call_async(request)
+        while not future.done():
+            if time.monotonic() > end:
+                raise MachineTimeout(f'{service}: no answer within {timeout:g} s')
+            self._executor.spin_once(timeout_sec=0.01)
+        return future.result()
 
     @property
     def log(self) -> list[str]:

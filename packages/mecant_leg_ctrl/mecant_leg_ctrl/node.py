@@ -29,7 +29,7 @@ from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 
 from .leg import Command, LegController, Reading
 from .lockstep import LegLockstep
-from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, lockstep_qos, run_nodes, validator
+from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
 from .timing import NS, Patience, stamp_ns, to_s
 
 PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
@@ -66,7 +66,7 @@ class LegControllerNode(Node):
         self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         if self.lockstep:
-            self.create_timer(0.1, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
+            self.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
         else:
             self.create_timer(p['leg_control.servo_period'], self._tick)
 
@@ -121,7 +121,10 @@ class LegControllerNode(Node):
             give_up = False
 
     def _watchdog(self):
-        """Lockstep: an input missing for ``transport.timeout`` of wall time is given up on (and said)."""
+        """Lockstep: an input that waits in a subscription is taken (:func:`drain`); one missing
+        for 1.5 x ``transport.timeout`` of wall time is given up on (and said)."""
+        if self.schedule.waiting_for is not None and drain(self):
+            return
         who = self.schedule.waiting_for
         if who is not None and who[0] != 'command':
             who = None                   # waiting for the simulator's time is not a fault

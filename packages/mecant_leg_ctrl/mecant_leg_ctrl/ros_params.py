@@ -145,3 +145,26 @@ def run_nodes(make_nodes, argv: list[str], usage: str) -> int:
             n.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def drain(node: Node, topics: tuple[str, ...] | None = None) -> int:
+    """Take every message waiting in ``node``'s subscriptions (those of ``topics``, when given) and
+    run its callback; returns how many.
+
+    rclpy's EventsExecutor can drop the notification of a message (seen here on reliable,
+    transient-local topics in one process): the message then sits in its reader until the next
+    one arrives, which in the lockstep never comes, since everybody waits for it. A lockstep node
+    that has waited a moment drains its subscriptions itself.
+    """
+    n = 0
+    for sub in list(node.subscriptions):
+        if topics is not None and sub.topic_name not in topics:
+            continue
+        while True:
+            with sub.handle:
+                got = sub.handle.take_message(sub.msg_type, sub.raw)
+            if got is None:
+                break
+            sub.callback(got[0])
+            n += 1
+    return n

@@ -39,7 +39,7 @@ from sensor_msgs.msg import Imu, Joy
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
 
 from mecant_leg_ctrl.params import ParameterError
-from mecant_leg_ctrl.ros_params import declare_machine_parameters, lockstep_qos, stop_on_signals, wants_help
+from mecant_leg_ctrl.ros_params import declare_machine_parameters, drain, lockstep_qos, stop_on_signals, wants_help
 from mecant_leg_ctrl.timing import NS, Patience, grids, stamp_ns, to_ns, to_s
 from mecant_msgs.msg import LegSensors, ValveCommand
 from mecant_msgs.srv import ResetSim, SimEvent
@@ -125,12 +125,14 @@ class SimulatorNode(Node):
         if self.lockstep:
             self.heard.add(('valve', topic_leg))
             self.valves.put(topic_leg, stamp_ns(m.header.stamp), v)
+            self._resume()
         else:
             self.sim.set_valves(topic_leg, v)
 
     def _on_joy(self, m: Joy):
         self.heard.add(('operator', 0))
         self.joy_through = max(self.joy_through, stamp_ns(m.header.stamp))
+        self._resume()
 
     def _ready(self, t: int, give_up: bool) -> bool:
         """Lockstep: may physics step on from ``t``? Writes the valve commands that act from ``t``."""
@@ -228,6 +230,7 @@ class SimulatorNode(Node):
         end = self.sim.t_ns + (to_ns(duration) if math.isfinite(duration) else 1 << 62)
         start_wall, start_sim = time.monotonic(), self.sim.t
         steps = max(1, int(round(batch / self.p['sim.physics_period'])))
+        wall = rclpy.clock.Clock(clock_type=rclpy.clock.ClockType.STEADY_TIME)
 
         def step():
             if self.done.done():
@@ -236,19 +239,35 @@ class SimulatorNode(Node):
                 if self.sim.t_ns >= end:
                     self._publish_instant()
                     self._stepper.cancel()
+                    self._watch.cancel()
                     self.done.set_result(self.sim.t)
                     return
                 if real_time_factor > 0 and (self.sim.t - start_sim) / real_time_factor > time.monotonic() - start_wall:
                     return
                 if not self.tick():
-                    now = time.monotonic()
-                    self._remind(now)
-                    self._waiting(now)
+                    self._stepper.cancel()      # paused: an arriving input (or the watch) resumes it
                     return
+
+        def watch():
+            """While paused: the wait's bookkeeping, messages whose notification was lost, resume."""
+            if not self._stepper.is_canceled() or self.done.done():
+                return
+            now = time.monotonic()
+            self._remind(now)
+            self._waiting(now)
+            drain(self)
+            self._resume()
         period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
-        self._stepper = self.create_timer(period, step, clock=rclpy.clock.Clock(
-            clock_type=rclpy.clock.ClockType.STEADY_TIME))
+        self._stepper = self.create_timer(period, step, clock=wall)
+        self._watch = self.create_timer(0.02, watch, clock=wall)
         return self.done
+
+    def _resume(self) -> None:
+        """Lockstep: step on if what the paused simulation waits for is here."""
+        if self._stepper is not None and self._stepper.is_canceled() and not self.done.done() \
+                and self._ready(self.sim.t_ns, False):
+            self.patience.reset()
+            self._stepper.reset()
 
     def _remind(self, now: float) -> None:
         """While the lockstep waits, repeat /clock every 0.2 s of wall time, so that a node that
@@ -308,7 +327,8 @@ class SimulatorNode(Node):
         level = DiagnosticStatus.OK
         message = 'ok'
         if closed:
-            level, message = DiagnosticStatus.WARN, f'valves closed (no command for > {self.p["sim.valve_timeout"]} s): legs {closed}'
+            level = DiagnosticStatus.WARN
+            message = f'valves closed (no command for > {self.p["sim.valve_timeout"]} s): legs {closed}'
         if self.rejected:
             level = DiagnosticStatus.WARN
             message = f'{message}; rejected {len(self.rejected)}: {self.rejected[-1]}'
