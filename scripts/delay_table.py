@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import pathlib
+import shutil
 import sys
 
 from mecant_bringup import analysis as A
@@ -31,6 +32,7 @@ def case(job: tuple) -> tuple[str, float, dict]:
     run = load_run(name)
     bag = pathlib.Path(out) / f'{run.name}_{int(round(delay * 1000))}ms_seed{seed}'
     o = {**overrides, **{f'transport.{h}_delay': delay for h in HOPS}}
+    shutil.rmtree(bag, ignore_errors=True)          # this case again: the new result replaces the old
     record_run(run, bag, seed=seed, overrides=o)
     return name, delay, A.evaluate(A.read_bag(bag), run.metrics, run.settle)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Run a closed-loop MECANT I scenario: simulator, six leg controllers, body controller (the main job).
 
-    python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes] [--seed N] [--realtime]
+    python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes [--controllers-via CMD]]
+                                        [--seed N] [--realtime]
                                         [--set body_control.altitude_damping=3000 ...]
 
 Runs the named run of ``packages/mecant_bringup/runs/`` (or a path to your
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import shlex
 import sys
 import time
 
@@ -36,20 +38,14 @@ def progress(t: float, total: float, width: int = 40) -> None:
     sys.stderr.flush()
 
 
-def in_process(run, args, bag: pathlib.Path) -> tuple[float, str]:
-    wall, log, digest = record_run(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
-                                   real_time_factor=1.0 if args.realtime else 0.0,
-                                   progress=lambda t: progress(t, args.duration))
-    for line in log:
-        print(f'  {line}')
-    return wall, digest
-
-
-def multi_process(run, args, bag: pathlib.Path) -> tuple[float, str]:
-    """One OS process per node on an isolated DDS domain; this process drives and records."""
-    wall, log, digest = record_processes(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
-                                         real_time_factor=1.0 if args.realtime else 0.0,
-                                         progress=lambda t: progress(t, args.duration))
+def play(run, args, bag: pathlib.Path) -> tuple[float, str]:
+    """The run in one process, or with ``--processes`` one OS process per node (this process
+    then drives and records); prints the driver's log; returns (wall seconds, truth digest)."""
+    kw = {'controllers_via': shlex.split(args.controllers_via)} if args.processes and args.controllers_via else {}
+    record = record_processes if args.processes else record_run
+    wall, log, digest = record(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
+                               real_time_factor=1.0 if args.realtime else 0.0,
+                               progress=lambda t: progress(t, args.duration), **kw)
     for line in log:
         print(f'  {line}')
     return wall, digest
@@ -62,6 +58,9 @@ def main() -> int:
     ap.add_argument('--bag', type=pathlib.Path, help='bag directory (default out/runs/NAME_<time>)')
     ap.add_argument('--gui', action='store_true', help='show the PyBullet window')
     ap.add_argument('--processes', action='store_true', help='one OS process per node')
+    ap.add_argument('--controllers-via', metavar='CMD',
+                    help='with --processes: start the leg and body controllers through CMD (another host: '
+                         '"ssh robot-pc", "ip netns exec robot")')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
@@ -88,7 +87,7 @@ def main() -> int:
     bag.parent.mkdir(parents=True, exist_ok=True)
     print(f'run {run.name!r}: {run.description}\n  scenario {run.scenario!r}, {args.duration:g} s, '
           f'{"one process per node" if args.processes else "one process"}, bag {bag}')
-    wall, digest = (multi_process if args.processes else in_process)(run, args, bag)
+    wall, digest = play(run, args, bag)
     if sys.stderr.isatty():
         sys.stderr.write('\n')
     print(f'  {args.duration:g} s simulated in {wall:.1f} s wall (real-time factor {args.duration / wall:.2f})')

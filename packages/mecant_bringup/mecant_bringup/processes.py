@@ -28,13 +28,17 @@ def _module(name: str) -> list[str]:
 
 def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_factor: float = 0.0,
                 gui: bool = False, quiet: bool = False, operator: bool = False, domain_id: int | None = None,
-                overrides: dict[str, object] | None = None) -> tuple[dict[str, subprocess.Popen], int]:
+                overrides: dict[str, object] | None = None,
+                controllers_via: list[str] | None = None) -> tuple[dict[str, subprocess.Popen], int]:
     """Start the eight processes in lockstep; returns ({name: process}, DDS domain id).
 
     ``overrides`` (parameter name -> value) go to every process; each node
     takes the ones it declares. ``operator``: a run driver in this process
     will play the operator (``lockstep_operator``). Without ``domain_id`` a free one is leased
     (:func:`mecant_bringup.testing.lease_domain`) until :func:`stop_graph`.
+    ``controllers_via`` prefixes the leg and body controllers' command lines: the controllers on
+    another host, e.g. ``['ip', 'netns', 'exec', 'robot']`` or ``['ssh', 'robot-pc']`` (the same
+    interpreter path and packages there; the environment is passed on).
     """
     from .graph import lockstep_parameters
     from .testing import lease_domain
@@ -46,9 +50,10 @@ def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_fact
     args = ['-p', 'use_sim_time:=true']
     for k, v in {**lockstep_parameters(seed, operator), **(overrides or {})}.items():
         args += ['-p', f'{k}:={json.dumps(v)}']
-    procs = {f'leg_{i}': subprocess.Popen([*_module('mecant_leg_ctrl.node'), '--ros-args', '-p', f'leg_id:={i}',
+    via = list(controllers_via or [])
+    procs = {f'leg_{i}': subprocess.Popen([*via, *_module('mecant_leg_ctrl.node'), '--ros-args', '-p', f'leg_id:={i}',
                                            *args], env=env, stdout=out, stderr=out) for i in range(1, 7)}
-    procs['body'] = subprocess.Popen([*_module('mecant_body_ctrl.node'), '--ros-args', *args],
+    procs['body'] = subprocess.Popen([*via, *_module('mecant_body_ctrl.node'), '--ros-args', *args],
                                      env=env, stdout=out, stderr=out)
     procs['sim'] = subprocess.Popen(
         [*_module('mecant_sim.node'), '--ros-args', '-p', f'scenario:={scenario}', '-p', f'seed:={seed}',
@@ -80,9 +85,11 @@ def stop_graph(procs: dict[str, subprocess.Popen]) -> None:
 
 def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
                      overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
-                     progress: Callable[[float], None] | None = None) -> tuple[float, list[str], str]:
+                     progress: Callable[[float], None] | None = None,
+                     controllers_via: list[str] | None = None) -> tuple[float, list[str], str]:
     """Play ``run`` on the graph as one OS process per node; this process drives, records ``bag``
-    (None: no bag) and hashes the truth. Returns (wall seconds, the driver's log, the truth digest)."""
+    (None: no bag) and hashes the truth. Returns (wall seconds, the driver's log, the truth digest).
+    ``controllers_via``: see :func:`start_graph`."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -94,7 +101,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     from .recorder import BagRecorder
     duration = duration or run.duration
     procs, domain = start_graph(run.scenario, duration + 0.5, seed=seed, real_time_factor=real_time_factor, gui=gui,
-                                overrides=overrides, operator=True)
+                                overrides=overrides, operator=True, controllers_via=controllers_via)
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain)
     node = Node('run_driver', context=context, parameter_overrides=[Parameter('use_sim_time', value=True)])
