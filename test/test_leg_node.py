@@ -1,5 +1,6 @@
 """The leg controller node in-process under simulated time: I/O, bad input, recovery."""
 import math
+import time
 
 import numpy as np
 import pytest
@@ -28,7 +29,7 @@ def rig(mecant_nodes):
     command = io.create_publisher(LegCommand, 'leg_2/command', 10)
 
     def feed(seconds, sensor=True, cmd=True, leg_id=2, position=(0.15, 0.1, -math.pi / 2), fz=3000.0,
-             actuator=2000.0):
+             actuator=2000.0, command_stamp=None):
         for _ in range(int(round(seconds / 0.01))):
             stamp = io.get_clock().now().to_msg()
             if sensor:
@@ -42,6 +43,8 @@ def rig(mecant_nodes):
                 c = LegCommand(leg_id=leg_id, mode=LegCommand.MODE_SUPPORT)
                 c.force.z = fz
                 c.header.stamp = stamp
+                if command_stamp is not None:
+                    c.header.stamp.sec, c.header.stamp.nanosec = int(command_stamp), 0
                 command.publish(c)
             graph.advance(0.01, step=0.01)
 
@@ -90,6 +93,28 @@ def test_bad_input_is_refused_reported_and_recovered(rig, kw, fault, text):
     assert all(abs(v) <= 5.0 for v in got['valve'][-1].voltage)
     feed(0.2)
     assert got['state'][-1].fault == LegState.FAULT_NONE
+
+
+def test_a_command_stamped_on_another_clock_is_refused_and_the_leg_holds(rig):
+    graph, node, got, feed = rig
+    feed(1.2)
+    feed(0.3, command_stamp=time.time())           # wall time on a sim-time graph: from the future
+    st = got['state'][-1]
+    assert st.fault == LegState.FAULT_STALE_COMMAND and st.mode == LegCommand.MODE_IDLE
+    assert any('ahead of this clock' in m for m in diag_messages(got))
+    feed(0.3, command_stamp=0.0)                   # and from the far past
+    assert any('old on this clock' in m for m in diag_messages(got))
+    feed(0.2)
+    assert got['state'][-1].fault == LegState.FAULT_NONE
+
+
+def test_a_second_publisher_on_the_command_topic_is_named_in_the_diagnostics(rig):
+    graph, node, got, feed = rig
+    rogue = graph.node('rogue').create_publisher(LegCommand, 'leg_2/command', 10)
+    feed(0.1)
+    assert graph.spin_until(lambda: any('2 publishers on /leg_2/command' in m and '/rogue' in m
+                                        for m in diag_messages(got)), timeout=5.0, step=0.01)
+    rogue.destroy()
 
 
 def test_controller_can_be_switched_at_run_time(rig):

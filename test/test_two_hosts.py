@@ -67,7 +67,10 @@ def test_controllers_on_another_host_same_result_and_a_cut_link_only_pauses(host
     env = {**os.environ, 'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4', 'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET'}
     cmd = ['ip', 'netns', 'exec', sim, sys.executable, str(REPO / 'scripts' / 'run_scenario.py'), RUN,
            '--processes', '--controllers-via', f'ip netns exec {robot}', '--duration', str(DURATION),
-           '--seed', str(SEED), '--bag', str(tmp_path / 'bag'), '--check']
+           '--seed', str(SEED), '--bag', str(tmp_path / 'bag'), '--check',
+           # a message lost while the link is down comes again with DDS's next heartbeat (up to 3 s):
+           # the lockstep waits for it instead of going on without it
+           '--set', 'transport.timeout=6.0']
     proc = subprocess.Popen(cmd, env=env, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     time.sleep(12.0)                                   # discovery, start-up and part of the run
     _ip('-n', sim, 'link', 'set', link, 'down')        # the field bus cut
@@ -77,4 +80,4 @@ def test_controllers_on_another_host_same_result_and_a_cut_link_only_pauses(host
     assert proc.returncode == 0, out[-4000:]           # --check: every metric of the run passes
     digest = re.search(r'truth digest (\w+)', out)
     assert digest, out[-3000:]
-    assert digest.group(1) == record_run(load_run(RUN), None, DURATION, seed=SEED)[2]
+    assert digest.group(1) == record_run(load_run(RUN), None, DURATION, seed=SEED)[2], out[-3000:]

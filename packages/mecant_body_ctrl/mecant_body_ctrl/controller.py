@@ -72,6 +72,7 @@ class BodyOutput:
     positions: dict[int, np.ndarray] = field(default_factory=dict)   # decomposed mode: foot targets, body frame
     search: list[int] = field(default_factory=list)   # healthy legs without contact: force-controlled down (5.3.5)
     swing: dict[int, np.ndarray] = field(default_factory=dict)   # legs held in the air: foot targets, body frame
+    reference: np.ndarray = field(default_factory=lambda: np.zeros(6))   # velocity and rate references (ramped), body frame
 
 
 def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[int, tuple[int, np.ndarray, np.ndarray]]:
@@ -166,6 +167,7 @@ class BodyController:
         self._gait_targets: dict[int, np.ndarray] = {}
         self._held = False
         self._walk_scale = 1.0
+        self._motion_scale, self._reach_note = 1.0, ''     # motion mode's reach limit (_reach)
         self._walk_shift = np.zeros(2)
         self._feet_before: dict[int, np.ndarray] = {}
         self.velocity_estimate = np.zeros(2)
@@ -357,6 +359,8 @@ class BodyController:
         """One body-force cycle at time ``t`` [s]."""
         if self.mode == 'walk':
             self._walk(t, legs, op)
+        elif self.mode == 'motion':
+            self._reach(t, legs, op)
         self._unloading = {i: s for i, s in self._unloading.items() if i in self.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
@@ -396,6 +400,24 @@ class BodyController:
                 for i in self.gait.duty if i not in targets]
         self._walk_scale = float(np.clip(min(duty) / (0.5 * step), 0.0, 1.0)) if duty else 1.0
         self._walk_shift = self._shift_over_support(fresh, moving and not targets and self._walk_scale == 0.0)
+
+    def _reach(self, t: float, legs: dict[int, LegInput], op: Operator) -> None:
+        """Motion mode moves the body over fixed feet: its velocity references shrink as a
+        supporting foot nears the edge of its CWV (``gait.cwv_radius`` about its nominal place),
+        so the body comes to rest before a leg runs out of reach. The slowing starts
+        ``body_control.workspace_horizon`` [s] before the edge (speed <= distance / horizon: the
+        body approaches the edge exponentially and never crosses it); motion back inwards is free.
+        """
+        timeout = self.p['body_control.stale_leg_timeout']
+        velocity = np.asarray(op.velocity, float) if op.deadman else np.zeros(3)
+        yaw_rate = float(op.rate[2]) if op.deadman else 0.0
+        left = [(G.duty_time(leg.foot[:2], self.gait.centres[i - 1][:2], G.foot_velocity(leg.foot, velocity, yaw_rate),
+                             self.p['gait.cwv_radius']), i)
+                for i, leg in legs.items() if leg.contact and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS]
+        time_left, leg = min(left, default=(math.inf, 0))
+        self._motion_scale = float(np.clip(time_left / self.p['body_control.workspace_horizon'], 0.0, 1.0))
+        self._reach_note = (f'motion slowed to {self._motion_scale:.2f}: leg {leg} {time_left:.2f} s from the edge of '
+                            f'its working volume' if self._motion_scale < 1.0 else '')
 
     def _shift_over_support(self, legs: dict[int, LegInput], stuck: bool) -> np.ndarray:
         """Velocity [m/s] that moves a waiting body over the legs that must carry it next.
@@ -494,9 +516,11 @@ class BodyController:
                 rules[1].step(0.0 - f_roll, gyro[0], alt),
                 rules[2].step(0.0 - f_pitch, gyro[1], alt)])
             self._next_rule = (t if self._next_rule is None else self._next_rule) + rp
-        # Deadman: released -> velocity references ramp to zero within 0.5 s.
-        ramp = dt / 0.5
-        go = self._walk_scale if self.mode == 'walk' else 1.0
+        # Dead-man released: the velocity references ramp from full scale to zero in stop_time.
+        ramp = dt / self.p['body_control.stop_time']
+        go = self._walk_scale if self.mode == 'walk' else self._motion_scale if self.mode == 'motion' else 1.0
+        if self.mode == 'motion' and self._reach_note:
+            msgs.append(self._reach_note)
         want_v = go * op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
         if self.mode == 'walk' and op.deadman:
             want_v = want_v + np.r_[self._walk_shift, 0.0]
@@ -588,7 +612,7 @@ class BodyController:
         self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
                           tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages,
-                          positions=self.foot_targets())
+                          positions=self.foot_targets(), reference=np.r_[self._velocity, self._rate])
 
     def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
         """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time.

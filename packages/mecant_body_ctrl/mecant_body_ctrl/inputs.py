@@ -11,10 +11,7 @@ import numpy as np
 from .controller import LegInput, Operator
 from .errors import RejectedInput
 
-__all__ = ['JOY_TIMEOUT', 'attitude_from_quaternion', 'operator_from_joy', 'leg_input']
-
-JOY_TIMEOUT = 0.5          # [s] no /joy for this long counts as dead-man released
-
+__all__ = ['attitude_from_quaternion', 'operator_from_joy', 'leg_input']
 
 def _finite(*values) -> bool:
     return all(math.isfinite(v) for v in values)

@@ -8,7 +8,6 @@ import numpy as np
 from mecant_leg_ctrl.timing import Inbox, Transport, grids, to_ns
 
 from .controller import LegInput, Operator
-from .inputs import JOY_TIMEOUT
 
 __all__ = ['BodyLockstep']
 
@@ -28,6 +27,7 @@ class BodyLockstep:
         self.grids = grids(p)
         self.inbox = Inbox(Transport(p))
         self.operator = operator
+        self.joy_timeout = to_ns(p['body_control.joy_timeout'])
         self.k: int | None = None       # next cycle instant's index; set by the first IMU sample heard
         self.joys: list[tuple[int, Operator]] = []
         self.joy_through = -1            # stamp of the latest operator message received [ns]
@@ -54,10 +54,10 @@ class BodyLockstep:
 
     def operator_at(self, t: int) -> Operator:
         """The latest operator input stamped at or before ``t``; dead-man released when it is older
-        than JOY_TIMEOUT."""
+        than ``body_control.joy_timeout``."""
         for stamp, op in reversed(self.joys):
             if stamp <= t:
-                if t - stamp > to_ns(JOY_TIMEOUT):
+                if t - stamp > self.joy_timeout:
                     break
                 return op
         return Operator()

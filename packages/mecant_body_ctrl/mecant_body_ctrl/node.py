@@ -25,14 +25,14 @@ from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
 from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from mecant_leg_ctrl.timing import NS, Patience, stamp_ns, to_s
+from mecant_leg_ctrl.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
 from .controller import METHODS, MODES, BodyController, LegInput, Operator
 from .distribution import PLANES
 from .errors import RejectedInput
-from .inputs import JOY_TIMEOUT, attitude_from_quaternion, leg_input, operator_from_joy
+from .inputs import attitude_from_quaternion, leg_input, operator_from_joy
 from .lockstep import BodyLockstep
 
 LEGS = range(1, 7)
@@ -112,6 +112,10 @@ class BodyControllerNode(Node):
         if m.leg_id != topic_id:
             return self._reject(f'leg_{topic_id}/state carries leg_id {m.leg_id}: ignored')
         t = stamp_ns(m.header.stamp)
+        if not self.lockstep:     # the age counts on this node's clock
+            t, why = arrival_stamp(t, self.get_clock().now().nanoseconds)
+            if why is not None:
+                return self._reject(f'leg_{topic_id}/state refused: {why}')
         try:
             leg = leg_input(topic_id, [m.foot_position.x, m.foot_position.y, m.foot_position.z], m.joint_position,
                             to_s(t), m.contact, m.fault, [m.foot_force.x, m.foot_force.y, m.foot_force.z])
@@ -194,7 +198,7 @@ class BodyControllerNode(Node):
     # --- the cycle ---------------------------------------------------------------
     def _tick(self) -> None:
         t = self.now()
-        if self._last_joy is None or t - self._last_joy > JOY_TIMEOUT:
+        if self._last_joy is None or t - self._last_joy > self.core.p['body_control.joy_timeout']:
             self.operator.deadman = False
         fresh = self.attitude is not None and t - self.attitude[3] <= 0.2
         self._cycle(t, self.legs, self.attitude[:3] if fresh else None, self.operator, self.get_clock().now().to_msg())

@@ -50,6 +50,7 @@ class Series:
     sink_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
     sinkage: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))
     topics: dict = field(default_factory=dict)       # topic -> message count
+    diagnostics: list = field(default_factory=list)  # (t, status name, level, message) of every /diagnostics status
 
 
 def _rpy(q) -> tuple[float, float]:
@@ -73,12 +74,14 @@ def read_bag(path: str | pathlib.Path) -> Series:
         with Reader(part) as reader:
             for conn, stamp, raw in reader.messages():
                 counts[conn.topic] = counts.get(conn.topic, 0) + 1
-                if conn.topic.startswith(('/sim/truth', '/body', '/leg_', 'body', 'leg_')) or 'leg_' in conn.topic:
+                if conn.topic.startswith(('/sim/truth', '/body', '/leg_', 'body', 'leg_', '/diagnostics')) or \
+                        'leg_' in conn.topic:
                     rows.setdefault(conn.topic, []).append((stamp * 1e-9, store.deserialize_cdr(raw, conn.msgtype)))
     s = Series(topics=counts)
 
     def topic(name):
         return rows.get(name, rows.get(name.lstrip('/'), rows.get('/' + name, [])))
+    s.diagnostics = [(t, st.name, int(st.level), st.message) for t, m in topic('/diagnostics') for st in m.status]
     odom = topic('/sim/truth/odom')
     if odom:
         s.t = np.array([t for t, _ in odom])
@@ -238,6 +241,24 @@ def attitude_hold(s: Series, settle: float) -> dict:
                                     f'moved up to {1e3 * moved:.0f} mm')}
 
 
+def reach_stop(s: Series, settle: float, reach: float = 0.28, rest: float = 1.0) -> dict:
+    """Motion mode with the stick held: the body, level (<= 3 deg), travels no further than the feet's
+    working volume allows (``reach``: gait.cwv_radius, plus 20 mm) and is at rest (< 10 mm/s) over
+    the last ``rest`` seconds the dead-man is held."""
+    w = _window(s, settle)
+    att = math.degrees(max(np.max(np.abs(s.roll[w])), np.max(np.abs(s.pitch[w]))))
+    travel = float(np.max(np.linalg.norm(s.xy[w] - s.xy[w][0], axis=1)))
+    held = s.body_t[s.deadman] if len(s.body_t) else np.zeros(0)
+    end = float(held[-1]) if len(held) else float(s.t[-1])
+    last = (s.t >= end - rest) & (s.t <= end)
+    speed = float(np.linalg.norm(s.xy[last][-1] - s.xy[last][0]) / rest) if last.sum() > 1 else math.inf
+    return {'reach_travel': _row(travel, reach + 0.02, travel <= reach + 0.02,
+                                 f'the body moved {1e3 * travel:.0f} mm over its fixed feet'),
+            'reach_level': _row(att, 3.0, att <= 3.0, f'|roll|, |pitch| up to {att:.1f} deg'),
+            'reach_rest': _row(speed, 0.01, speed <= 0.01, f'{1e3 * speed:.1f} mm/s over the last {rest:g} s of the '
+                               'held stick')}
+
+
 def utility_pull(s: Series, settle: float) -> dict:
     """Steady pull within 10 % of the operator's reference; released dead-man: < 10 % within 0.5 s."""
     legs = [i for i in s.true_t]
@@ -370,7 +391,8 @@ def walk_attitude(s: Series, settle: float) -> dict:
 METRICS = {'walking': walking, 'walk_speed': walk_speed, 'slip_ratio': slip_ratio, 'walk_attitude': walk_attitude,
            'attitude_recovery': attitude_recovery, 'altitude_steps': altitude_steps, 'force_sum': force_sum,
            'support_release': support_release, 'soft_soil': soft_soil, 'stand_up': stand_up,
-           'attitude_hold': attitude_hold, 'utility_pull': utility_pull}
+           'attitude_hold': attitude_hold, 'reach_stop': reach_stop,
+           'utility_pull': utility_pull}
 
 
 def evaluate(s: Series, names: list[str], settle: float) -> dict:

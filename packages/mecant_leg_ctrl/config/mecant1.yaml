@@ -124,7 +124,12 @@
       swing_pressure_feedback: [0.0, 0.0, 0.015]  # [V/N, V/N, V/(N m)] position mode: transient pressure feedback (actuator force
                                            # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
                                            # in a gain scan it about halved the foot's speed 0.1-0.4 s after a transfer
-      swing_pressure_time: 1.0             # [s] low-pass of that feedback
+      swing_pressure_time: 1.0             # [s] low-pass of that feedback (and of hold_pressure_feedback's)
+      hold_pressure_feedback: [0.0, 1.0e-4, 0.0]  # [V/N, V/N, V/(N m)] a leg holding its joints (IDLE, a lost body
+                                           # controller): the same damping on the loaded vertical cylinder. est.: the standing
+                                           # machine with every leg holding (offline, commands frozen at 8 s): without it the
+                                           # body limit-cycles +-120 mm at ~2 Hz on the cylinders' oil; 0.5e-4..2e-4 hold it
+                                           # within 5 mm (test_faults.py, lost body controller)
       friction_guard_ratio: 0.05           # [-] decomposed (6.2): the horizontal/normal foot force its radial and rotary loops
                                            # hold at most; the excess (and the thrust a changing normal force no longer holds)
                                            # is fed back (LegController._friction_guard). est.: 0.25 -> 0.05 took the offline
@@ -147,6 +152,11 @@
       k_fric: 500.0                # [N/(m/s)] general friction compensation (Eq. 21, 2.4: ~200 N at walking speed)
       max_speed: [0.3, 0.2, 0.1]   # [m/s] joystick full scale vx, vy, vz
       max_rate: [0.1, 0.1, 0.2]    # [rad/s] joystick full scale wx, wy, wz
+      joy_timeout: 0.25            # [s] no /joy for this long = dead-man released (joy_node repeats at 20 Hz)
+      workspace_horizon: 1.0       # [s] motion mode (feet fixed): the body slows when a supporting foot is this close
+                                   # (in time) to the edge of its CWV (gait.cwv_radius) and stops at the edge
+      stop_time: 0.25              # [s] dead-man released: velocity references to zero in this time, so they are zero
+                                   # at most joy_timeout + stop_time = 0.5 s after the last /joy (diff_drive_controller's 0.5 s)
       utility_fc: 500.0            # [N] constant component F_c of the utility force (Eq. 9-11)
       utility_fmax: 4000.0         # [N] F_pmax (Eq. 9-11)
       utility_point: [1.3, 0.0, 0.0]  # [m] attachment point r_u of the utility force (Eq. 25)

@@ -106,6 +106,7 @@ class LegController:
         self.kv_swing = np.asarray(p['leg_control.swing_damping'], float)
         self.kff = np.asarray(p['leg_control.position_feedforward'], float)
         self.kp_swing = np.asarray(p['leg_control.swing_pressure_feedback'], float)
+        self.kp_hold = np.asarray(p['leg_control.hold_pressure_feedback'], float)
         self.tp_swing = p['leg_control.swing_pressure_time']
         self.guard_ratio = p['leg_control.friction_guard_ratio']
         self.guard_gain = np.asarray(p['leg_control.friction_guard_gain'], float)
@@ -164,10 +165,13 @@ class LegController:
         return None
 
     # -- servo ----------------------------------------------------------------
-    def _hold(self, joints) -> np.ndarray:
+    def _hold(self, joints, est) -> np.ndarray:
+        """Hold the joints where they were when the hold began: P on the position error and the
+        transient pressure feedback (``hold_pressure_feedback``, :meth:`_force_change`) that damps
+        a loaded cylinder on its oil; from the present voltages' null, so within one servo cycle."""
         if self.hold is None:
             self.hold = joints.copy()
-        return self.kx * (self.hold - joints)
+        return self.kx * (self.hold - joints) - self.kp_hold * self._force_change(est)
 
     def _position_loop(self, joints, goal, gain, damping, velocity, feedforward=0.0) -> np.ndarray:
         """Rate-limited reference (bumpless from the current position), a P loop, rate damping
@@ -284,7 +288,7 @@ class LegController:
             status.reason = why or ('no command' if command is None else
                                     f'command {now - command.stamp:.3f} s old (limit {stale:.3f} s)')
             self._enter(MODE_IDLE, joints)
-            return self._out(self._hold(joints), status)
+            return self._out(self._hold(joints, est), status)
 
         goal = None
         if command.mode in POSITION_MODES:
@@ -293,12 +297,12 @@ class LegController:
             except ValueError as exc:
                 status.fault, status.reason = FAULT_UNREACHABLE, str(exc)
                 self._enter(MODE_IDLE, joints)
-                return self._out(self._hold(joints), status)
+                return self._out(self._hold(joints, est), status)
             goal[2] = self.centre + math.remainder(goal[2] - self.centre, 2 * math.pi)
             goal = np.clip(goal, self.lo, self.hi)
         self._enter(command.mode, joints)
         if self.mode == MODE_IDLE:
-            return self._out(self._hold(joints), status)
+            return self._out(self._hold(joints, est), status)
         if self.mode in POSITION_CONTROL:
             u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
             u = u - self.kp_swing * self._force_change(est)

@@ -30,7 +30,7 @@ from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 from .leg import Command, LegController, Reading
 from .lockstep import LegLockstep
 from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from .timing import NS, Patience, stamp_ns, to_s
+from .timing import NS, Patience, arrival_stamp, stamp_ns, to_s
 
 PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
 
@@ -61,10 +61,11 @@ class LegControllerNode(Node):
         reliable = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         sensor_qos = lockstep_qos() if self.lockstep else qos_profile_sensor_data
         self.create_subscription(LegSensors, f'leg_{n}/sensors', self._on_sensors, sensor_qos)
-        self.create_subscription(LegCommand, f'leg_{n}/command', self._on_command, reliable)
+        self.command_sub = self.create_subscription(LegCommand, f'leg_{n}/command', self._on_command, reliable)
         self.valve_pub = self.create_publisher(ValveCommand, f'leg_{n}/valve_command', reliable)
         self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.create_timer(1.0, self._check_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.lockstep:
             self.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
         else:
@@ -88,10 +89,23 @@ class LegControllerNode(Node):
         self.rejected = why
         self.get_logger().warn(why, throttle_duration_sec=1.0)
 
+    def _check_publishers(self):
+        """The command topic has one publisher, the body controller; another (a rogue or a second
+        body controller) is diagnosed, by node name, every second while it is there."""
+        topic = self.command_sub.topic_name
+        infos = self.get_publishers_info_by_topic(topic)
+        if len(infos) > 1:
+            names = ', '.join(sorted(f'{i.node_namespace.rstrip("/")}/{i.node_name}' for i in infos))
+            self._reject(f'{len(infos)} publishers on {topic} ({names}); commands may not be the body controller\'s')
+
     def _on_sensors(self, m: LegSensors):
         if m.leg_id != self.leg_id:
             return self._reject(f'leg_id: sensors of leg {m.leg_id} on leg {self.leg_id}\'s topic')
         t = stamp_ns(m.header.stamp)
+        if not self.lockstep:
+            t, why = arrival_stamp(t, self.get_clock().now().nanoseconds)
+            if why is not None:
+                return self._reject(f'sensors refused: {why}')
         r = Reading(to_s(t), np.array(m.position), np.array(m.velocity), np.array(m.pressure_a),
                     np.array(m.pressure_b), float(m.supply_pressure))
         if self.lockstep:
@@ -101,6 +115,10 @@ class LegControllerNode(Node):
 
     def _on_command(self, m: LegCommand):
         t = stamp_ns(m.header.stamp)
+        if not self.lockstep:     # the age counts on this node's clock
+            t, why = arrival_stamp(t, self.get_clock().now().nanoseconds)
+            if why is not None:
+                return self._reject(f'command refused: {why}')
         c = Command(to_s(t), int(m.leg_id), int(m.mode), np.array([m.force.x, m.force.y, m.force.z]),
                     np.array([m.position.x, m.position.y, m.position.z]))
         if self.lockstep:

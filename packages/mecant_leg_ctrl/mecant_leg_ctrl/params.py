@@ -132,6 +132,8 @@ SCHEMA: dict[str, Spec] = {
                                            3, 0.0, 1e3),
     'leg_control.swing_pressure_feedback': _l('transient actuator-force feedback in position mode [V/N, V/N, V/(N m)]',
                                               3, 0.0, 1.0),
+    'leg_control.hold_pressure_feedback': _l('transient actuator-force feedback of a leg holding its joints (IDLE, '
+                                             'lost commander) [V/N, V/N, V/(N m)]', 3, 0.0, 1.0),
     'leg_control.swing_pressure_time': _f('time constant of the low-pass that the pressure feedback subtracts [s]',
                                           0.05, 100.0),
     'leg_control.friction_guard_ratio': _f('decomposed mode: horizontal/commanded normal foot force that the horizontal '
@@ -151,6 +153,11 @@ SCHEMA: dict[str, Spec] = {
     'body_control.k_fric': _f('general friction compensation k_fric [N s/m] (Eq. 21)', 0.0, 1e5),
     'body_control.max_speed': _l('joystick full-scale velocity vx vy vz [m/s]', 3, 0.0, 2.0),
     'body_control.max_rate': _l('joystick full-scale rates wx wy wz [rad/s]', 3, 0.0, 2.0),
+    'body_control.joy_timeout': _f('no /joy for this long counts as the dead-man released [s]', 0.05, 2.0),
+    'body_control.stop_time': _f('a released dead-man ramps the velocity references from full scale to zero in this '
+                                 'time [s]', 0.05, 2.0),
+    'body_control.workspace_horizon': _f('motion mode: a supporting foot this close (in time) to the edge of its CWV '
+                                         'slows the body [s]', 0.1, 10.0),
     'body_control.utility_fc': _f('constant utility force component F_c [N] (Eq. 9-11)', 0.0, 2e4),
     'body_control.utility_fmax': _f('maximum utility force F_pmax [N] (Eq. 9-11)', 0.0, 5e4),
     'body_control.utility_point': _l('utility force attachment point r_u [m] (Eq. 25)', 3, -5.0, 5.0),

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ['NS', 'HOPS', 'to_ns', 'to_s', 'stamp_ns', 'Grid', 'Transport', 'Inbox', 'Patience', 'grids']
+__all__ = ['NS', 'HOPS', 'to_ns', 'to_s', 'stamp_ns', 'arrival_stamp', 'Grid', 'Transport', 'Inbox', 'Patience', 'grids']
 
 NS = 1_000_000_000
 HOPS = ('sensor', 'valve', 'state', 'command')   # sim -> legs and body, leg -> valves, leg -> body, body -> leg
@@ -39,6 +39,22 @@ def to_s(ns: int) -> float:
 def stamp_ns(stamp) -> int:
     """A builtin_interfaces/Time (anything with ``sec`` and ``nanosec``) -> integer nanoseconds."""
     return stamp.sec * NS + stamp.nanosec
+
+
+def arrival_stamp(stamp: int, now: int, future: float = 0.05, past: float = 1.0) -> tuple[int, str | None]:
+    """The stamp [ns] an input's age is counted from on arrival, on the receiver's clock ``now``.
+
+    The sender's stamp, but never later than its arrival: an input is as old
+    as the sender says or as its arrival, whichever is older. A stamp more
+    than ``future`` [s] ahead of ``now`` or more than ``past`` [s] behind is
+    from another clock (wall time on a sim-time graph, a sender's clock gone
+    wrong): (now, why) with the reason, for the receiver to refuse the input.
+    """
+    if stamp > now + to_ns(future):
+        return now, f'header.stamp {to_s(stamp):.3f} s is {to_s(stamp - now):.3g} s ahead of this clock ({to_s(now):.3f} s)'
+    if stamp < now - to_ns(past):
+        return now, f'header.stamp {to_s(stamp):.3f} s is {to_s(now - stamp):.3g} s old on this clock ({to_s(now):.3f} s)'
+    return min(stamp, now), None
 
 
 @dataclass(frozen=True)

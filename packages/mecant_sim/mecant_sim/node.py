@@ -86,6 +86,9 @@ class SimulatorNode(Node):
         self._reminded = -math.inf
         self.patience = Patience()
         self._stepper = None
+        self.pace = 0.0                  # the wanted real-time factor of start() (0: as fast as it goes)
+        self.achieved = math.nan         # the real-time factor over the last second of wall time
+        self._pace_mark = (time.monotonic(), 0.0)
         self.done = None
         self.on_sample = None           # optional hook called after each sensor sample with the sim time
         self.rejected: list[str] = []
@@ -227,6 +230,7 @@ class SimulatorNode(Node):
         simulation to wall time, 0 runs as fast as it goes.
         """
         self.done = Future()
+        self.pace, self._pace_mark = real_time_factor, (time.monotonic(), self.sim.t)
         end = self.sim.t_ns + (to_ns(duration) if math.isfinite(duration) else 1 << 62)
         start_wall, start_sim = time.monotonic(), self.sim.t
         steps = max(1, int(round(batch / self.p['sim.physics_period'])))
@@ -321,20 +325,32 @@ class SimulatorNode(Node):
         sink.layout.dim = [MultiArrayDimension(label='leg', size=6, stride=6)]
         self.sink_pub.publish(sink)
 
+    def _measure_pace(self) -> None:
+        """The achieved real-time factor (``achieved``), over windows of a second of wall time."""
+        now = time.monotonic()
+        wall, sim = self._pace_mark
+        if now - wall >= 1.0:
+            self.achieved, self._pace_mark = (self.sim.t - sim) / (now - wall), (now, self.sim.t)
+
     def publish_diagnostics(self, stamp):
+        self._measure_pace()
         closed = [i for i in LEGS if np.any(self.sim.voltage_now()[3 * (i - 1):3 * i] == 0.0)
                   and np.any(self.sim.t - self.sim.stamp[3 * (i - 1):3 * i] > self.p['sim.valve_timeout'])]
-        level = DiagnosticStatus.OK
-        message = 'ok'
+        problems = []
         if closed:
-            level = DiagnosticStatus.WARN
-            message = f'valves closed (no command for > {self.p["sim.valve_timeout"]} s): legs {closed}'
+            problems.append(f'valves closed (no command for > {self.p["sim.valve_timeout"]} s): legs {closed}')
+        if self.pace > 0 and self.achieved < 0.8 * self.pace:
+            problems.append(f'slower than wanted: {self.achieved:.2f}x real time for {self.pace:g}x (' +
+                            ('the lockstep waits for the controllers; the result is the same)' if self.lockstep
+                             else 'starved: the controllers see the machine late)'))
         if self.rejected:
-            level = DiagnosticStatus.WARN
-            message = f'{message}; rejected {len(self.rejected)}: {self.rejected[-1]}'
+            problems.append(f'rejected {len(self.rejected)}: {self.rejected[-1]}')
             self.rejected.clear()
+        level = DiagnosticStatus.WARN if problems else DiagnosticStatus.OK
+        message = '; '.join(problems) or 'ok'
         st = DiagnosticStatus(level=level, name='mecant/simulator', message=message, hardware_id='mecant1-sim',
                               values=[KeyValue(key='scenario', value=self.sim.scenario.name),
+                                      KeyValue(key='real_time_factor', value=f'{self.achieved:.3g}'),
                                       KeyValue(key='supply_pressure', value=f'{self.sim.hydraulics.state.ps:.3g}')])
         self.diag_pub.publish(DiagnosticArray(header=Header(stamp=stamp), status=[st]))
 
