@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Benchmark the leg force distributions (issue: body force reference and distribution).
+"""Benchmark the leg force distributions.
 
 Prints, for N = 3..6 in one run, the median µs per call of the pseudoinverse
 (numpy solve, and the full numpy.linalg.pinv baseline), two_phase for each
 plane and qp (warm), their ratios against pinv measured in the same run, the
-QP's p99, and the whole body-controller cycle. Targets (issue 3):
+QP's p99, and the whole body-controller cycle. Targets:
 two_phase body at N = 6 >= 5x faster than pinv and <= 15 µs; force_normal <=
 2x body; qp median <= 300 µs, p99 <= 1 ms; controller cycle <= 2 ms median.
 """
+import argparse
 import statistics
 import time
 
@@ -48,6 +49,7 @@ def pinv_full(feet, wrench):
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     rows = []
     print(f'{"N":>2} {"pinv":>8} {"pseudoinv":>9} {"2ph body":>9} {"2ph terr":>9} {"2ph fnorm":>9} '
           f'{"qp":>8} {"qp p99":>8} {"pinv/body":>9} {"fn/body":>8}')

@@ -5,6 +5,7 @@ Publishes N LegState messages to an in-process subscriber on a private
 context and prints µs per delivered message for each executor and their
 ratio. The test harness uses the cheaper one (EventsExecutor).
 """
+import argparse
 import time
 
 import rclpy
@@ -45,6 +46,7 @@ def measure(make_executor) -> float:
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     single = measure(lambda c: SingleThreadedExecutor(context=c))
     events = measure(lambda c: EventsExecutor(context=c))
     print(f'SingleThreadedExecutor: {single:.1f} µs/message')

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Real-time factor, CPU per node and sensor-to-valve latency of the whole graph (issue: closed loop).
+"""Real-time factor, CPU per node and sensor-to-valve latency of the whole graph.
 
     python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--processes]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Cost of the actuator model and of the leg servo (issue: hydraulics and leg force control).
+"""Cost of the actuator model and of the leg servo.
 
     python scripts/bench_leg.py
 
@@ -9,6 +9,8 @@ same kernel as plain Python; and the leg controller's cost per 40 ms servo
 cycle (estimate, J^T, feedforward, PI) against its budget.
 """
 from __future__ import annotations
+
+import argparse
 
 import time
 
@@ -53,6 +55,7 @@ def controller_cost(p, cycles: int = 3000) -> np.ndarray:
 
 
 def main():
+    argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter).parse_args()
     p = P.load()
     fast = model_cost(p, True, 5000)
     slow = model_cost(p, False, 200)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Real-time factor of the simulator node alone, headless (issue: PyBullet simulator).
+"""Real-time factor of the simulator node alone, headless.
 
     python scripts/bench_sim.py [--seconds 10] [--scenario flat]
 

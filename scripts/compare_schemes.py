@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Walk each scenario under the three control schemes and compare them (issue 7, thesis 6.2).
+"""Walk each scenario under the three control schemes and compare them (thesis 6.2).
 
     python scripts/compare_schemes.py [--runs walk_flat,walk_soft,...] [--schemes support,decomposed,position]
                                       [--duration S] [--seeds 0,1,2,3] [--out out/compare]

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""How still a swinging foot is when the gait sets it down (issue 7, docs/WALKING.md "Swing servo").
+"""How still a swinging foot is when the gait sets it down (docs/WALKING.md "Swing servo").
 
     python scripts/swing_transfer.py [--distance 0.45] [--duration SECONDS]
 
@@ -8,8 +8,8 @@ the gait's transfer time, the machine standing on the others
 (`mecant_bringup.offline.swing_transfer`). Prints, per leg, the foot's
 largest speed over the ground and its largest distance from the goal 0.1-0.4 s
 after the transfer (when the gait sets it down), for the position servo of
-`mecant1.yaml` and, as the baseline measured in the same run, the servo
-before issue 7's touch-down work (P + rate damping, the cylinders' hose
+`mecant1.yaml` and, as the baseline measured in the same run, a simpler
+servo (P + rate damping, the cylinders' hose
 compliance on the rotary motor too).
 """
 from __future__ import annotations

@@ -98,6 +98,9 @@ def test_reset_and_events_answer_clearly(rig):
     advance(0.1)
     res = call(g, io, SimEvent, 'sim/event', SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT, leg_id=3))
     assert not res.success and 'leg_id' in res.message
+    for leg in (0, 7, 255):           # not a leg: answered, and the simulator goes on
+        res = call(g, io, SimEvent, 'sim/event', SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT, leg_id=leg))
+        assert not res.success and 'leg_id' in res.message and '1..6' in res.message, res.message
     res = call(g, io, SimEvent, 'sim/event', SimEvent.Request(event=SimEvent.Request.RELEASE_SUPPORT, leg_id=2))
     assert res.success and 'fork' in res.message
     res = call(g, io, SimEvent, 'sim/event', SimEvent.Request(event=SimEvent.Request.SET_SOIL, patch='bog', value=2.0))

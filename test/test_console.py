@@ -1,0 +1,73 @@
+"""Clean start and stop: every console script and script answers --help at once; nodes stop on
+SIGINT/SIGTERM within a second whatever their clock; each leg node is named after its leg."""
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+CONSOLE = ['leg_controller', 'body_controller', 'mecant_sim']
+
+
+def console(name: str) -> str:
+    """The console script on PATH (tools/env.sh puts the packages' script folders there)."""
+    path = shutil.which(name)
+    assert path, f'{name}: not on PATH; source tools/env.sh (or the venv) first'
+    return path
+SCRIPTS = sorted(p.name for p in (REPO / 'scripts').glob('*.py'))
+
+
+@pytest.mark.parametrize('argv', [[c] for c in CONSOLE] +
+                         [[sys.executable, str(REPO / 'scripts' / s)] for s in SCRIPTS], ids=CONSOLE + SCRIPTS)
+def test_help_prints_the_usage_and_exits_at_once(argv):
+    t0 = time.monotonic()
+    argv = [console(argv[0]), *argv[1:]] if argv[0] in CONSOLE else argv
+    done = subprocess.run([*argv, '--help'], capture_output=True, text=True, timeout=30, cwd=REPO)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert 'usage' in done.stdout.lower(), done.stdout[:500]
+    assert time.monotonic() - t0 < 15.0
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+@pytest.mark.parametrize('clock', ['wall', 'sim time, no /clock'])
+def test_a_leg_controller_stops_within_a_second_whatever_its_clock(mecant_processes, sig, clock):
+    args = ['-p', 'leg_id:=2', *(['-p', 'use_sim_time:=true'] if clock != 'wall' else [])]
+    proc = mecant_processes.start('leg', [console('leg_controller'), '--ros-args', *args])
+    time.sleep(3.0)                                   # up and spinning
+    assert proc.poll() is None
+    t0 = time.monotonic()
+    proc.send_signal(sig)
+    proc.wait(timeout=5.0)
+    assert time.monotonic() - t0 <= 1.0
+    out = mecant_processes.stop('leg')
+    assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
+
+
+def test_each_leg_node_is_named_after_its_leg(mecant_processes):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    mecant_processes.start('leg', [console('leg_controller'), '--ros-args', '-p', 'leg_id:=3'])
+    mecant_processes.start('legs', [console('leg_controller'), '--all'])
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=mecant_processes.domain_id)
+    node = Node('name_probe', context=ctx)
+    try:
+        want = {'leg_3_controller'} | {f'leg_{i}_controller' for i in range(1, 7)}
+        end = time.monotonic() + 20.0
+        names = []
+        while time.monotonic() < end:
+            names = node.get_node_names()
+            if want <= set(names):
+                break
+            time.sleep(0.2)
+        assert want <= set(names), names
+        assert 'leg_controller' not in names
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+
