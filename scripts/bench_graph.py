@@ -1,19 +1,21 @@
 #!/usr/bin/env python3
 """Real-time factor, CPU per node and sensor-to-valve latency of the whole graph.
 
-    python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--processes]
+    python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--mode both|one|processes] [--busy-core]
 
-In one process (default) the graph runs in lockstep as fast as it goes; the
-CPU of each node is the time spent in its callbacks. With ``--processes``
-each node is an OS process (the simulator paced to real time, lockstep on)
-and CPU is read from /proc. Latency: wall time from a sensor sample leaving
-the simulator to the arrival of the first valve command computed after it.
-The last line is ``real-time factor: X``.
+The graph runs in lockstep as fast as it goes, in one process (the CPU of
+each node is the time spent in its callbacks) and with one OS process per
+node (CPU read from /proc); ``--busy-core`` keeps one core busy with a spin
+loop meanwhile, as another job on the machine would. Latency: wall time from
+a sensor sample leaving the simulator to the arrival of the first valve
+command computed after it. The last lines are ``real-time factor, MODE: X``.
 """
 from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -94,7 +96,7 @@ def multi_process(args):
 
     from mecant_bringup.processes import start_graph, stop_graph
     from mecant_msgs.msg import LegSensors, ValveCommand
-    graph, domain = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=1.0, quiet=True)
+    graph, domain = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=0.0, quiet=True)
     names = list(graph)
     procs = list(graph.values())
     rclpy.init(domain_id=domain)
@@ -129,23 +131,39 @@ def multi_process(args):
     return wall * args.seconds / max(sim_s, 1e-9), cpu, lat
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--seconds', type=float, default=10.0)
-    ap.add_argument('--scenario', default='flat')
-    ap.add_argument('--processes', action='store_true')
-    args = ap.parse_args()
-    wall, cpu, lat = (multi_process if args.processes else in_process)(args)
-    mode = 'one OS process per node, paced to real time' if args.processes else 'one process, lockstep, unpaced'
-    print(f'whole graph, {mode}: {args.seconds:g} s simulated in {wall:.2f} s wall')
+def report(mode: str, seconds: float, wall: float, cpu: dict, lat: list) -> float:
+    print(f'whole graph, {mode}: {seconds:g} s simulated in {wall:.2f} s wall')
     print('CPU per node [s of CPU per simulated second]:')
     for name, c in sorted(cpu.items(), key=lambda kv: -kv[1]):
-        print(f'  {name:22s} {c / args.seconds:6.3f}')
+        print(f'  {name:22s} {c / seconds:6.3f}')
     if lat:
         lat_ms = np.array(lat) * 1e3
         print(f'sensor sample -> valve command latency: median {np.median(lat_ms):.1f} ms, '
               f'p95 {np.percentile(lat_ms, 95):.1f} ms (wall; {len(lat_ms)} commands)')
-    print(f'real-time factor: {args.seconds / wall:.2f}')
+    return seconds / wall
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--seconds', type=float, default=10.0)
+    ap.add_argument('--scenario', default='flat')
+    ap.add_argument('--mode', choices=('both', 'one', 'processes'), default='both')
+    ap.add_argument('--busy-core', action='store_true', help='keep one core busy meanwhile')
+    args = ap.parse_args()
+    hog = subprocess.Popen([sys.executable, '-c', 'while True: pass']) if args.busy_core else None
+    factors = {}
+    try:
+        if args.mode in ('both', 'one'):
+            factors['one process'] = report('one process', args.seconds, *in_process(args))
+        if args.mode in ('both', 'processes'):
+            wall, cpu, lat = multi_process(args)
+            factors['one process per node'] = report('one process per node', args.seconds, wall, cpu, lat)
+    finally:
+        if hog is not None:
+            hog.kill()
+            hog.wait()
+    for mode, f in factors.items():
+        print(f'real-time factor, {mode}{" (one core busy)" if args.busy_core else ""}: {f:.2f}')
 
 
 if __name__ == '__main__':

@@ -83,7 +83,7 @@ def main() -> int:
     print('| fault | expected | measured |')
     print('| --- | --- | --- |')
     for row in rows:
-        print('| ' + ' | '.join(row) + ' |')
+        print('| ' + ' | '.join(cell.replace('|', '\\|') for cell in row) + ' |')
     return 0
 
 

@@ -59,8 +59,8 @@ def main() -> int:
     ap.add_argument('--gui', action='store_true', help='show the PyBullet window')
     ap.add_argument('--processes', action='store_true', help='one OS process per node')
     ap.add_argument('--controllers-via', metavar='CMD',
-                    help='with --processes: start the leg and body controllers through CMD (another host: '
-                         '"ssh robot-pc", "ip netns exec robot")')
+                    help='with --processes: start the leg and body controllers through CMD, which runs '
+                         'their command lines as given with this environment (another host: "ip netns exec robot")')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',

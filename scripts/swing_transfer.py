@@ -17,7 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from mecant_bringup.offline import OLD_SWING, swing_transfer, transfer_time
+from mecant_bringup.offline import BASELINE_SWING, swing_transfer, transfer_time
 from mecant_leg_ctrl import params
 
 
@@ -26,13 +26,13 @@ def main() -> int:
     ap.add_argument('--distance', type=float, default=0.45, help='[m] along the body x axis')
     ap.add_argument('--duration', type=float, help='[s] of the transfer (default: the gait\'s, 60 %% of gait.swing_time)')
     args = ap.parse_args()
-    new, old = params.load(), params.load(overrides=OLD_SWING)
-    args.duration = args.duration or transfer_time(new)
+    ours, baseline = params.load(), params.load(overrides=BASELINE_SWING)
+    args.duration = args.duration or transfer_time(ours)
     print(f'{args.distance} m in {args.duration} s; 0.1-0.4 s after the transfer:')
-    print('leg | speed over ground [m/s] (old servo) | from goal [mm] (old servo) | speed ratio')
+    print('leg | speed over ground [m/s] (baseline servo) | from goal [mm] (baseline servo) | speed ratio')
     for leg in range(1, 7):
         d = args.distance if leg > 2 else -args.distance   # front legs would leave their stroke forwards
-        a, b = swing_transfer(new, leg, d, args.duration), swing_transfer(old, leg, d, args.duration)
+        a, b = swing_transfer(ours, leg, d, args.duration), swing_transfer(baseline, leg, d, args.duration)
         print(f'{leg} | {a["residual_speed"]:.2f} ({b["residual_speed"]:.2f}) | {1e3 * a["error"]:.0f} '
               f'({1e3 * b["error"]:.0f}) | {a["residual_speed"] / b["residual_speed"]:.2f}')
     return 0

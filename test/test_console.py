@@ -47,6 +47,20 @@ def test_a_leg_controller_stops_within_a_second_whatever_its_clock(mecant_proces
     assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
 
 
+@pytest.mark.parametrize('script, args', [('body_controller', ['-p', 'use_sim_time:=true']),
+                                          ('mecant_sim', ['-p', 'scenario:=flat'])])
+def test_the_body_controller_and_the_simulator_stop_within_a_second_of_sigterm(mecant_processes, script, args):
+    proc = mecant_processes.start(script, [console(script), '--ros-args', *args])
+    time.sleep(4.0)
+    assert proc.poll() is None
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=5.0)
+    assert time.monotonic() - t0 <= 1.0
+    out = mecant_processes.stop(script)
+    assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
+
+
 def test_each_leg_node_is_named_after_its_leg(mecant_processes):
     import rclpy
     from rclpy.context import Context

@@ -16,6 +16,11 @@
   <exec_depend>mecant_msgs</exec_depend>
   <exec_depend>mecant_leg_ctrl</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- *-pip: PyPI only; tools/setup.sh installs the pinned wheels of requirements.txt -->
+  <exec_depend>python3-osqp-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -13,8 +13,20 @@
   <exec_depend>mecant_leg_ctrl</exec_depend>
   <exec_depend>mecant_body_ctrl</exec_depend>
   <exec_depend>mecant_sim</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>python3-pytest</exec_depend>
+  <exec_depend>python3-zstandard</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- *-pip: PyPI only; tools/setup.sh installs the pinned wheels of requirements.txt -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

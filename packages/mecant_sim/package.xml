@@ -17,8 +17,14 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>mecant_msgs</exec_depend>
   <exec_depend>mecant_leg_ctrl</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <!-- *-pip: PyPI only; tools/setup.sh installs the pinned wheels of requirements.txt -->
+  <exec_depend>python3-pybullet-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -314,7 +314,7 @@ def slip_ratios(t: np.ndarray, forces: np.ndarray) -> tuple[float, float]:
 
 
 def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict[str, float]:
-    """Issue 7's walking figures from the truth topics and leg states (after ``settle``).
+    """The walking figures (docs/WALKING.md) from the truth topics and leg states (after ``settle``).
 
     RMS and maximum |roll|, |pitch| [deg]; RMS altitude error [m]; mean
     interaction force sum_i |F_h,i| - |sum_i F_h,i| [N] (horizontal force the

@@ -32,11 +32,11 @@ from mecant_sim.simulation import Simulation, quaternion_from_roll_pitch
 from .digest import TruthDigest
 from .runs import MODES, Run, RunScript, describe
 
-__all__ = ['OfflineMachine', 'swing_transfer', 'transfer_time', 'OLD_SWING']
+__all__ = ['OfflineMachine', 'swing_transfer', 'transfer_time', 'BASELINE_SWING']
 
 #: A simpler position servo, the baseline of :func:`swing_transfer`: P and rate damping on the rotary, no
 #: speed feedforward nor pressure feedback, and the cylinders' lumped hose compliance on the rotary motor too.
-OLD_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
+BASELINE_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.swing_damping': [0.0, 0.0, 60.0],
              'leg_control.position_feedforward': [0.0, 0.0, 0.0],
              'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 

@@ -36,9 +36,9 @@ def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_fact
     takes the ones it declares. ``operator``: a run driver in this process
     will play the operator (``lockstep_operator``). Without ``domain_id`` a free one is leased
     (:func:`mecant_bringup.testing.lease_domain`) until :func:`stop_graph`.
-    ``controllers_via`` prefixes the leg and body controllers' command lines: the controllers on
-    another host, e.g. ``['ip', 'netns', 'exec', 'robot']`` or ``['ssh', 'robot-pc']`` (the same
-    interpreter path and packages there; the environment is passed on).
+    ``controllers_via`` prefixes the leg and body controllers' command lines, which it must run
+    as given with this environment: the controllers on another host, e.g. ``['ip', 'netns',
+    'exec', 'robot']`` (the same interpreter path and packages there).
     """
     from .graph import lockstep_parameters
     from .testing import lease_domain

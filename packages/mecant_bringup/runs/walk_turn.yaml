@@ -1,4 +1,4 @@
-# Issue 7: walking (body mode "walk") from the joystick's velocity references,
+# Walking (body mode "walk") from the joystick's velocity references,
 # dead-man held for 56 s, then released: the machine stops with six feet down.
 # The scheme is body_control.leg_mode (support | decomposed | position) and
 # the gait gait.kind; scripts/compare_schemes.py runs all three schemes.

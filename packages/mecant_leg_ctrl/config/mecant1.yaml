@@ -147,7 +147,7 @@
     body_control:
       period: 0.033                # [s] body force loop (4.4)
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
-      stale_leg_timeout: 0.08      # [s] two servo intervals (issue 3 D)
+      stale_leg_timeout: 0.08      # [s] two servo intervals: a leg state older than this leaves the support
       accel_filter: 0.3            # [-] first-order exponential filter weight on new accelerations (Eq. 17)
       k_fric: 500.0                # [N/(m/s)] general friction compensation (Eq. 21, 2.4: ~200 N at walking speed)
       max_speed: [0.3, 0.2, 0.1]   # [m/s] joystick full scale vx, vy, vz

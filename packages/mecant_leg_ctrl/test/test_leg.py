@@ -98,10 +98,15 @@ def test_bad_command_holds_position_and_says_why(leg, cmd, fault, field):
     assert u[1] < 0 and u[0] == pytest.approx(0.0) and u[2] == pytest.approx(0.0)   # pulled back to the hold
 
 
-def test_stale_command_holds_position(leg):
+def test_stale_command_holds_position_from_the_valves_null_damped_by_the_pressure_feedback(leg):
     leg.step(0.0, reading(0.0), support(0.0))
-    _, st = leg.step(0.2, reading(0.2), support(0.0))
+    u, st = leg.step(0.2, reading(0.2), support(0.0))
     assert st.fault == L.FAULT_STALE_COMMAND and st.mode == L.MODE_IDLE
+    assert np.allclose(u, 0.0)                    # the hold starts at null, where the joints are
+    u, _ = leg.step(0.24, reading(0.24, force=(0.0, 3000.0, 0.0)), support(0.0))
+    kp = P['leg_control.hold_pressure_feedback'][1]
+    assert kp > 0 and u[1] < 0                    # the cylinder's rising load is let off, not fought
+    assert u[1] == pytest.approx(-kp * 1000.0 * (1 - DT / P['leg_control.swing_pressure_time']), rel=1e-6)
 
 
 def test_position_mode_is_rate_limited_from_where_the_leg_is(leg):
@@ -110,7 +115,7 @@ def test_position_mode_is_rate_limited_from_where_the_leg_is(leg):
     u, st = leg.step(0.0, reading(0.0, joints=q), L.Command(0.0, 1, L.MODE_POSITION, position=goal))
     assert st.fault == L.FAULT_NONE and st.mode == L.MODE_POSITION
     # the first reference step is speed * dt, not the whole 0.1 m: bumpless
-    assert u[1] == pytest.approx(P['leg_control.position_gain'][1] * P['leg_control.position_speed'][1] * DT)
+    assert u[1] == pytest.approx(P['leg_control.swing_gain'][1] * P['leg_control.position_speed'][1] * DT)
 
 
 def test_a_lagging_reference_closes_on_its_goal_at_the_braking_deceleration():

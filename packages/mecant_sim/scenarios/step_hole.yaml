@@ -1,4 +1,4 @@
-# Issue 7: a 0.15 m deep hole where the front-left foot will step when
+# A 0.15 m deep hole where the front-left foot will step when
 # walking forward; the foot must search down and find the bottom.
 name: step_hole
 description: 0.15 m deep hole on the front-left foot's path
