@@ -32,12 +32,31 @@ def test_help_prints_the_usage_and_exits_at_once(argv):
     assert time.monotonic() - t0 < 15.0
 
 
+def wait_for_node(domain_id: int, name: str, timeout: float = 60.0) -> None:
+    """Until a node called ``name`` is in the ROS graph of ``domain_id``: up and spinning."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=domain_id)
+    probe = Node('up_probe', context=ctx)
+    try:
+        end = time.monotonic() + timeout
+        while name not in probe.get_node_names():
+            assert time.monotonic() < end, f'{name} did not come up in {timeout:g} s'
+            time.sleep(0.2)
+    finally:
+        probe.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    time.sleep(1.0)                                   # and past its first callbacks
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 @pytest.mark.parametrize('clock', ['wall', 'sim time, no /clock'])
 def test_a_leg_controller_stops_within_a_second_whatever_its_clock(mecant_processes, sig, clock):
     args = ['-p', 'leg_id:=2', *(['-p', 'use_sim_time:=true'] if clock != 'wall' else [])]
     proc = mecant_processes.start('leg', [console('leg_controller'), '--ros-args', *args])
-    time.sleep(3.0)                                   # up and spinning
+    wait_for_node(mecant_processes.domain_id, 'leg_2_controller')
     assert proc.poll() is None
     t0 = time.monotonic()
     proc.send_signal(sig)
@@ -47,11 +66,11 @@ def test_a_leg_controller_stops_within_a_second_whatever_its_clock(mecant_proces
     assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
 
 
-@pytest.mark.parametrize('script, args', [('body_controller', ['-p', 'use_sim_time:=true']),
-                                          ('mecant_sim', ['-p', 'scenario:=flat'])])
-def test_the_body_controller_and_the_simulator_stop_within_a_second_of_sigterm(mecant_processes, script, args):
+@pytest.mark.parametrize('script, node, args', [('body_controller', 'body_controller', ['-p', 'use_sim_time:=true']),
+                                                ('mecant_sim', 'mecant_sim', ['-p', 'scenario:=flat'])])
+def test_the_body_controller_and_the_simulator_stop_within_a_second_of_sigterm(mecant_processes, script, node, args):
     proc = mecant_processes.start(script, [console(script), '--ros-args', *args])
-    time.sleep(4.0)
+    wait_for_node(mecant_processes.domain_id, node)
     assert proc.poll() is None
     t0 = time.monotonic()
     proc.send_signal(signal.SIGTERM)
