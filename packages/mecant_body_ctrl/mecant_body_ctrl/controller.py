@@ -20,6 +20,7 @@ from . import distribution as D
 from . import feasibility as FZ
 from . import gait as G
 from . import reference as R
+from .posture import Posture
 from .sinkage import SinkageEstimator
 from .errors import InfeasibleDistribution
 
@@ -135,11 +136,7 @@ class BodyController:
         rot = p['hydraulics.rot_displacement'] * ps
         self.actuator_limits = np.array([[-av[0] * ps, ah[0] * ps], [-av[1] * ps, ah[1] * ps], [-rot, rot]])
         self._filters = [R.HybridMedianFilter(), R.HybridMedianFilter()]
-        self._rules: dict[int, list[R.RuleController]] = {}
-        self._n_rules = None
-        self._rule_out = np.zeros(3)
-        self._next_rule = None
-        self._last_alt = None
+        self.posture = Posture(p)
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
         self._last_wrench = np.zeros(6)
@@ -148,10 +145,6 @@ class BodyController:
         self._feet_z: dict[int, float] = {}
         self._thrust: dict[int, np.ndarray] = {}
         self._attitude: np.ndarray | None = None
-        self._alt_prev: float | None = None
-        self._alt_rate = 0.0
-        self._alt_target: float | None = None
-        self._alt_support: list[int] = []
         self.sinkage = SinkageEstimator(p['body_control.sinkage_limit'], p['body_control.sinkage_deadband'])
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
@@ -275,18 +268,6 @@ class BodyController:
     def ramping(self) -> bool:
         """A loading or unloading ramp is running (a lifted leg still in the support)."""
         return bool(self._loading) or any(i in (self._support_before or ()) for i in self.lifted)
-
-    def _rule_set(self, n: int) -> list[R.RuleController]:
-        key = 6 if n >= 6 else 5 if n == 5 else 4
-        if key not in self._rules:
-            alt = R.RuleParams.from_list(self.p[f'body_control.rules_altitude_{key}'])
-            att = R.RuleParams.from_list(self.p[f'body_control.rules_attitude_{key}'])
-            self._rules[key] = [R.RuleController(alt, vertical=True), R.RuleController(att), R.RuleController(att)]
-        if self._n_rules != key and self._n_rules in self._rules:   # support size changed: start afresh
-            for rule in self._rules[key]:
-                rule.reset()
-        self._n_rules = key
-        return self._rules[key]
 
     def altitude(self, feet: np.ndarray, support: list[int], loads: dict[int, float]) -> float:
         """Height of the body origin over the supporting feet, in the path frame (4.1.3) of this
@@ -501,21 +482,6 @@ class BodyController:
         feet = np.array([legs[i].foot for i in support])
         joints = np.array([legs[i].joints for i in support])
         alt = self.altitude(feet, support, {i: float(legs[i].force[2]) for i in support})
-        if support != self._alt_support:
-            # The altitude is over the supporting feet: a new support set moves it at once. Its
-            # rates restart here, and the spring's ramp starts from where the body is.
-            self._alt_support = support
-            self._alt_target = self._alt_prev = self._last_alt = alt
-        rules = self._rule_set(len(support))
-        if self._next_rule is None or t >= self._next_rule - 1e-9:
-            rp = self.p['body_control.rule_period']
-            v_alt = 0.0 if self._last_alt is None else (alt - self._last_alt) / rp
-            self._last_alt = alt
-            self._rule_out = np.array([
-                rules[0].step(self.altitude_ref - alt, v_alt, alt),
-                rules[1].step(0.0 - f_roll, gyro[0], alt),
-                rules[2].step(0.0 - f_pitch, gyro[1], alt)])
-            self._next_rule = (t if self._next_rule is None else self._next_rule) + rp
         # Dead-man released: the velocity references ramp from full scale to zero in stop_time.
         ramp = dt / self.p['body_control.stop_time']
         go = self._walk_scale if self.mode == 'walk' else self._motion_scale if self.mode == 'motion' else 1.0
@@ -534,19 +500,7 @@ class BodyController:
         # When the support cannot carry everything (4.3 feasibility) the operator's share is
         # scaled down first, then these corrections, instead of the cycle giving up.
         up = -u_g
-        corr = np.zeros(6)
-        if self._alt_prev is not None:   # filtered altitude rate for the damping term
-            self._alt_rate += 0.3 * ((alt - self._alt_prev) / dt - self._alt_rate)
-        self._alt_prev = alt
-        bc = 'body_control.'
-        # The spring pulls towards the reference moved at most max_speed[z] per second, so an
-        # operator's step becomes a ramp instead of a force step the legs cannot follow at once.
-        vz = self.p['body_control.max_speed'][2] * dt
-        self._alt_target += float(np.clip(self.altitude_ref - self._alt_target, -vz, vz))
-        corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - alt)
-                    - self.p[bc + 'altitude_damping'] * self._alt_rate) * up
-        corr[3:5] = (self._rule_out[1:] - np.asarray(self.p[bc + 'attitude_stiffness']) * np.array([f_roll, f_pitch])
-                     - np.asarray(self.p[bc + 'attitude_damping']) * gyro[:2])
+        corr = self.posture.correction(t, dt, support, alt, self.altitude_ref, f_roll, f_pitch, gyro, up)
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed
@@ -611,7 +565,7 @@ class BodyController:
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
-                          tuple(r.state for r in rules), time.perf_counter() - t0, messages=msgs + feas.messages,
+                          self.posture.states, time.perf_counter() - t0, messages=msgs + feas.messages,
                           positions=self.foot_targets(), reference=np.r_[self._velocity, self._rate])
 
     def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
