@@ -20,8 +20,8 @@ from . import distribution as D
 from . import feasibility as FZ
 from . import gait as G
 from . import reference as R
+from .estimation import Estimator
 from .posture import Posture
-from .sinkage import SinkageEstimator
 from .errors import InfeasibleDistribution
 
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
@@ -135,7 +135,7 @@ class BodyController:
         ps, ah, av = p['hydraulics.supply_pressure'], p['hydraulics.area_a'], p['hydraulics.area_b']
         rot = p['hydraulics.rot_displacement'] * ps
         self.actuator_limits = np.array([[-av[0] * ps, ah[0] * ps], [-av[1] * ps, ah[1] * ps], [-rot, rot]])
-        self._filters = [R.HybridMedianFilter(), R.HybridMedianFilter()]
+        self.estimator = Estimator(p)
         self.posture = Posture(p)
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
@@ -144,8 +144,6 @@ class BodyController:
         self._to_body = np.eye(3)
         self._feet_z: dict[int, float] = {}
         self._thrust: dict[int, np.ndarray] = {}
-        self._attitude: np.ndarray | None = None
-        self.sinkage = SinkageEstimator(p['body_control.sinkage_limit'], p['body_control.sinkage_deadband'])
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
@@ -162,8 +160,6 @@ class BodyController:
         self._walk_scale = 1.0
         self._motion_scale, self._reach_note = 1.0, ''     # motion mode's reach limit (_reach)
         self._walk_shift = np.zeros(2)
-        self._feet_before: dict[int, np.ndarray] = {}
-        self.velocity_estimate = np.zeros(2)
 
     # --- configuration ------------------------------------------------------
     def set_mode(self, mode: str) -> None:
@@ -268,16 +264,6 @@ class BodyController:
     def ramping(self) -> bool:
         """A loading or unloading ramp is running (a lifted leg still in the support)."""
         return bool(self._loading) or any(i in (self._support_before or ()) for i in self.lifted)
-
-    def altitude(self, feet: np.ndarray, support: list[int], loads: dict[int, float]) -> float:
-        """Height of the body origin over the supporting feet, in the path frame (4.1.3) of this
-        cycle's attitude (``_update_anchors``); in the force schemes over the surface where they
-        landed, each foot's noticed sinkage added (``sinkage``, soft soil)."""
-        z = (feet @ self._to_body)[:, 2]      # body -> path: multiply by R^T on the left
-        sunk = self.sinkage.update(dict(zip(support, z.tolist())), loads)
-        if self.leg_mode != 'position':
-            z = z + np.array([sunk[i] for i in support])
-        return float(-z.mean())
 
     def _distribute(self, feet, wrench, joints, thrust=None):
         """The chosen distribution; decomposed (6.2), the vertical forces for the measured thrusts."""
@@ -474,14 +460,15 @@ class BodyController:
         self._last_t = t
         support = self.support_set(t, legs)
         msgs: list[str] = []
-        f_roll, f_pitch = self._fuse(self._filters[0](roll), self._filters[1](pitch), gyro, dt)
+        f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
         self._update_anchors(legs, support, dt, f_roll, f_pitch)
         roll, pitch = f_roll, f_pitch
         if len(support) < 3:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
         feet = np.array([legs[i].foot for i in support])
         joints = np.array([legs[i].joints for i in support])
-        alt = self.altitude(feet, support, {i: float(legs[i].force[2]) for i in support})
+        alt = self.estimator.altitude(feet, self._to_body, support, {i: float(legs[i].force[2]) for i in support},
+                                      sinkage=self.leg_mode != 'position')
         # Dead-man released: the velocity references ramp from full scale to zero in stop_time.
         ramp = dt / self.p['body_control.stop_time']
         go = self._walk_scale if self.mode == 'walk' else self._motion_scale if self.mode == 'motion' else 1.0
@@ -504,7 +491,7 @@ class BodyController:
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed
-            oper[:2] += self.p['body_control.velocity_gain'] * (self._velocity[:2] - self.velocity_estimate)
+            oper[:2] += self.p['body_control.velocity_gain'] * (self._velocity[:2] - self.estimator.velocity)
             oper[5] += self.p['body_control.yaw_rate_gain'] * (self._rate[2] - gyro[2])
         if self.mode == 'utility':
             oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
@@ -618,24 +605,6 @@ class BodyController:
         else:
             self._unloading[leg] = t
 
-    def _fuse(self, roll: float, pitch: float, gyro: np.ndarray, dt: float) -> tuple[float, float]:
-        """Attitude from the (median-filtered) inclinometer and the rate gyro.
-
-        The inclinometer is damped and reads body accelerations as tilt
-        (4.1.3); integrating the gyro and pulling the result towards the
-        inclinometer with time constant ``attitude_fusion_time`` removes both
-        the lag and the false tilt of a swaying body. 0 uses the inclinometer
-        alone, as the thesis did.
-        """
-        tau = self.p['body_control.attitude_fusion_time']
-        meas = np.array([roll, pitch])
-        if tau <= 0.0 or self._attitude is None:
-            self._attitude = meas
-        else:
-            self._attitude = self._attitude + np.asarray(gyro[:2]) * dt
-            self._attitude += min(1.0, dt / tau) * (meas - self._attitude)
-        return float(self._attitude[0]), float(self._attitude[1])
-
     def searching(self, t: float, legs: dict[int, LegInput], support: list[int]) -> list[int]:
         """Fresh, healthy legs without ground contact: sent down under a small force (5.3.5, Figs. 60-63)."""
         timeout = self.p['body_control.stale_leg_timeout']
@@ -653,11 +622,7 @@ class BodyController:
         decomposed mode they also yield to the legs' internal thrusts
         (``body_control.decomposed_admittance``).
         """
-        both = [i for i in support if i in self._feet_before]
-        if both:   # the body moves against its ground-fixed feet: odometry for the velocity feedback
-            step = np.mean([legs[i].foot[:2] - self._feet_before[i] for i in both], axis=0)
-            self.velocity_estimate += 0.3 * (-step / dt - self.velocity_estimate)
-        self._feet_before = {i: legs[i].foot[:2].copy() for i in support}
+        self.estimator.odometry({i: legs[i].foot for i in support}, dt)   # for the velocity feedback
         a = self.p['body_control.thrust_filter']      # measured and filtered horizontal thrusts (6.2)
         self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
         self._to_body = R.path_to_body(roll, pitch)

@@ -310,7 +310,7 @@ class BodyControllerNode(Node):
                          KeyValue(key='operator_scale', value=f'{out.operator_scale:.2f}'),
                          KeyValue(key='max_tangential_ratio', value=f'{out.feasibility.max_ratio:.3f}'),
                          KeyValue(key='sinkage_mm', value=', '.join(
-                             f'{i}: {1e3 * d:.0f}' for i, d in sorted(self.core.sinkage.sinkage.items())))]
+                             f'{i}: {1e3 * d:.0f}' for i, d in sorted(self.core.estimator.sinkage.sinkage.items())))]
         arr.status = [st]
         self.diag_pub.publish(arr)
 

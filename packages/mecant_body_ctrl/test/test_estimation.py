@@ -1,0 +1,51 @@
+"""What the body controller knows of the body: fused attitude, altitude over the feet, odometry."""
+import math
+
+import numpy as np
+import pytest
+
+from mecant_body_ctrl import reference as R
+from mecant_body_ctrl.estimation import Estimator
+from mecant_leg_ctrl import params
+
+P = params.load()
+DT = P['body_control.period']
+FEET = np.array(P['machine.nominal_feet']).reshape(6, 3)      # z = -0.61: the nominal stand
+
+
+def test_the_fused_attitude_follows_the_gyro_and_not_a_false_tilt_of_the_inclinometer():
+    est = Estimator(P)
+    for _ in range(20):
+        est.attitude(0.0, 0.0, np.zeros(3), DT)
+    for _ in range(5):                       # the body accelerates: the inclinometer reads 2 deg, the gyro nothing
+        roll, _ = est.attitude(math.radians(2.0), 0.0, np.zeros(3), DT)
+    assert abs(roll) < math.radians(2.0) * 5 * DT / P['body_control.attitude_fusion_time'] * 1.01
+    est = Estimator(P)
+    est.attitude(0.0, 0.0, np.zeros(3), DT)
+    roll, _ = est.attitude(0.0, 0.0, np.array([0.1, 0.0, 0.0]), DT)   # a real roll rate shows at once
+    assert roll == pytest.approx(0.1 * DT * (1 - DT / P['body_control.attitude_fusion_time']), rel=1e-9)
+
+
+def test_without_fusion_the_attitude_is_the_median_filtered_inclinometer():
+    est = Estimator({**P, 'body_control.attitude_fusion_time': 0.0})
+    f = R.HybridMedianFilter()
+    for x in (0.01, 0.02, 0.5, 0.02, 0.01):        # a spike is taken out
+        assert est.attitude(x, 0.0, np.zeros(3), DT)[0] == f(x)
+
+
+def test_the_altitude_is_over_the_supporting_feet_in_the_path_frame():
+    est = Estimator(P)
+    support = [1, 2, 3, 4, 5, 6]
+    loads = {i: 8000.0 for i in support}
+    assert est.altitude(FEET, np.eye(3), support, loads) == pytest.approx(0.61)
+    tilt = R.path_to_body(0.0, math.radians(5.0))            # the body pitched over level feet
+    feet = FEET @ tilt.T                                     # the same feet seen from the pitched body
+    assert Estimator(P).altitude(feet, tilt, support, loads) == pytest.approx(0.61)
+
+
+def test_odometry_reads_the_body_speed_from_feet_that_stay_put():
+    est = Estimator(P)
+    v = np.array([0.1, -0.05])
+    for k in range(60):
+        est.odometry({i: FEET[i - 1] - np.r_[v * k * DT, 0.0] for i in range(1, 7)}, DT)
+    assert est.velocity == pytest.approx(v, rel=1e-6)
