@@ -22,12 +22,12 @@ from . import gait as G
 from . import reference as R
 from .estimation import Estimator
 from .posture import Posture
+from .support import SENSOR_FAULTS, Support
 from .errors import InfeasibleDistribution
 
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
-SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT
 SHIFT_SPEED = 0.05    # [m/s] a body waiting for a leg that cannot step moves over the other legs this fast
 REACH = 1.5          # a supporting foot may go this many CWV radii from its centre before the body waits
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
@@ -147,13 +147,7 @@ class BodyController:
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
-        self.lifted: dict[int, np.ndarray | None] = {}    # leg -> foot target in the air (None: not yet captured)
-        self._unloading: dict[int, float] = {}             # leg -> time its unloading ramp started (4.4)
-        self._loading: dict[int, float] = {}               # leg -> time it landed: loading ramp (4.4)
-        self._landed: dict[int, float] = {}                # leg -> time it landed, for one ramp time
-        self._landing_force: dict[int, float] = {}         # leg -> vertical force it carried as it landed [N]
-        self._support_before: set[int] | None = None
-        self._supported_at: dict[int, float] = {}            # leg -> last time it was in the support
+        self.support = Support(p)
         self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']), self.hips)
         self._gait_targets: dict[int, np.ndarray] = {}
         self._held = False
@@ -167,7 +161,7 @@ class BodyController:
             raise ValueError(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
         if self.mode == 'walk' and mode != 'walk':      # legs in the air come down and support
             self.gait.reset()
-            self.lifted, self._gait_targets = {}, {}
+            self.support.lifted, self._gait_targets = {}, {}
         self.mode = mode
 
     def set_gait(self, kind: str) -> None:
@@ -215,56 +209,10 @@ class BodyController:
             if margin < self.p['distribution.stability_min_margin']:
                 raise ValueError(f'legs {stay} would support with a stability margin of {margin:.2f} m '
                                  f'(below {self.p["distribution.stability_min_margin"]:.2f} m)')
-        self.lifted = {i: self.lifted.get(i) for i in legs}
+        self.support.lifted = {i: self.support.lifted.get(i) for i in legs}
         return f'legs {legs} in the air, {stay} supporting' if legs else 'all legs supporting'
 
     # --- pieces ------------------------------------------------------------------
-    def support_set(self, t: float, legs: dict[int, LegInput]) -> list[int]:
-        """Legs with a fresh state (<= two servo intervals old), usable sensors and ground contact.
-
-        A leg waiting for commands (FAULT_STALE_COMMAND) or refusing a position
-        target (FAULT_UNREACHABLE) is healthy and may support; a leg without
-        trustworthy sensors (FAULT_STALE_SENSORS, FAULT_BAD_INPUT) may not. A
-        leg to lift stays until its unloading ramp has run; a leg that has
-        just landed stays through its loading ramp even if its small first
-        force reads as no contact.
-        """
-        timeout = self.p['body_control.stale_leg_timeout']
-        ramp = self.p['body_control.support_ramp_time']
-        out = []
-        for i, leg in legs.items():
-            if t - leg.stamp > timeout or leg.fault in SENSOR_FAULTS:
-                continue
-            if i in self.lifted:
-                if leg.contact and t - self._unloading.setdefault(i, t) < ramp - 1e-9:
-                    out.append(i)
-            elif leg.contact or t - self._loading.get(i, -math.inf) < ramp - 1e-9:
-                out.append(i)
-        for i in out:   # a leg back after more than a ramp time away has landed: load it (a flicker is not)
-            if (self._support_before is not None and i not in self._support_before and i not in self.lifted
-                    and t - self._supported_at.get(i, -math.inf) > ramp):
-                if i not in self._loading:
-                    self._loading[i] = self._landed[i] = t
-                    self._landing_force[i] = float(legs[i].force[2])
-            self._supported_at[i] = t
-        self._loading = {i: s for i, s in self._loading.items() if i in out and t - s < ramp - 1e-9}
-        self._landed = {i: s for i, s in self._landed.items() if i in out and t - s < ramp - 1e-9}
-        self._support_before = set(out)
-        return sorted(out)
-
-    def _ramp_weight(self, t: float, leg: int) -> float:
-        """A ramping leg's share of its distributed force, linear in time (4.4): 1 -> 0 unloading, 0 -> 1 loading."""
-        ramp = self.p['body_control.support_ramp_time']
-        if ramp <= 0:
-            return 0.0 if leg in self.lifted else 1.0
-        if leg in self.lifted:
-            return max(0.0, 1.0 - (t - self._unloading.get(leg, t)) / ramp)
-        return min(1.0, (t - self._loading.get(leg, t)) / ramp)
-
-    def ramping(self) -> bool:
-        """A loading or unloading ramp is running (a lifted leg still in the support)."""
-        return bool(self._loading) or any(i in (self._support_before or ()) for i in self.lifted)
-
     def _distribute(self, feet, wrench, joints, thrust=None):
         """The chosen distribution; decomposed (6.2), the vertical forces for the measured thrusts."""
         if self.leg_mode == 'decomposed' and thrust is not None:
@@ -328,7 +276,7 @@ class BodyController:
             self._walk(t, legs, op)
         elif self.mode == 'motion':
             self._reach(t, legs, op)
-        self._unloading = {i: s for i, s in self._unloading.items() if i in self.lifted}
+        self.support.unloading = {i: s for i, s in self.support.unloading.items() if i in self.support.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
         out.swing = self._swing_targets(legs, out.support)
@@ -353,9 +301,9 @@ class BodyController:
         targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
                                    {i: leg.contact for i, leg in fresh.items()}, velocity, yaw_rate,
                                    moving, lambda lift: self.can_lift(fresh, lift),
-                                   self.p['body_control.support_ramp_time'], carrying=self._support_before,
+                                   self.p['body_control.support_ramp_time'], carrying=self.support.before,
                                    body_motion=(self._velocity, float(self._rate[2])))
-        self.lifted = {i: None for i in targets}
+        self.support.lifted = {i: None for i in targets}
         self._gait_targets = targets
         # The body waits for its legs: the CWV is where the gait wants a foot, the reach (taken as
         # REACH times the CWV radius) is where it must stop. With a supporting foot closer (in time)
@@ -414,9 +362,9 @@ class BodyController:
         finds a distribution of ``1 + gait.load_reserve`` times the weight over
         them that asks no leg to pull (actuator force left for the corrections).
         """
-        if self.ramping():
+        if self.support.ramping():
             return False
-        stay = [i for i in sorted(self._support_before or ()) if i in legs and i not in lift and i not in self.lifted]
+        stay = [i for i in sorted(self.support.before or ()) if i in legs and i not in lift and i not in self.support.lifted]
         if len(stay) < 3:
             return False
         feet = np.array([legs[i].foot for i in stay])
@@ -438,13 +386,13 @@ class BodyController:
     def _swing_targets(self, legs: dict[int, LegInput], support: list[int]) -> dict[int, np.ndarray]:
         """Lifted legs off the support: on the gait's trajectory, else ``lift_height`` above where they left."""
         out = {}
-        for i, target in self.lifted.items():
+        for i, target in self.support.lifted.items():
             if i in support or i not in legs:
                 continue
             if i in self._gait_targets:
                 target = self._gait_targets[i]
             elif target is None:
-                target = self.lifted[i] = legs[i].foot + np.array([0.0, 0.0, self.p['body_control.lift_height']])
+                target = self.support.lifted[i] = legs[i].foot + np.array([0.0, 0.0, self.p['body_control.lift_height']])
             out[i] = target.copy()
         return out
 
@@ -458,7 +406,7 @@ class BodyController:
             raise ValueError('gyro rates must be three finite numbers')
         dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
         self._last_t = t
-        support = self.support_set(t, legs)
+        support = self.support.select(t, legs)
         msgs: list[str] = []
         f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
         self._update_anchors(legs, support, dt, f_roll, f_pitch)
@@ -562,53 +510,39 @@ class BodyController:
         the same wrench, so their blend does too. When the legs that stay
         cannot carry the wrench alone, the leg stays (:meth:`_stay`).
         """
-        moving = [k for k, i in enumerate(support) if i in self.lifted or i in self._loading]
+        moving = [k for k, i in enumerate(support) if i in self.support.lifted or i in self.support.loading]
         if not moving:
             return forces
-        self._start_loading(t, support, forces)
+        self.support.start_loading(t, support, forces)
         stay = [k for k in range(len(support)) if k not in moving]
         rest = distribute(feet[stay], wrench, joints[stay], thrust[stay]) if len(stay) >= 3 else None
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
             for k in moving:
-                if support[k] in self.lifted:
+                if support[k] in self.support.lifted:
                     self._stay(t, support[k])
             return forces
-        w = float(np.mean([self._ramp_weight(t, support[k]) for k in moving]))
+        w = float(np.mean([self.support.weight(t, support[k]) for k in moving]))
         blended = w * forces
         blended[stay] += (1.0 - w) * rest
         return blended
-
-    def _start_loading(self, t: float, support: list[int], forces: np.ndarray) -> None:
-        """A landed leg's loading ramp starts from the force it already carries (4.4).
-
-        The touch-down itself loads the foot (the search pushes down until the
-        contact is seen); starting the ramp at zero would take that force off
-        again, and a foot whose normal force falls while its tangential force
-        has not yet followed slips.
-        """
-        ramp = self.p['body_control.support_ramp_time']
-        for k, i in enumerate(support):
-            f = self._landing_force.pop(i, None)
-            if f is not None and i in self._loading and forces[k][2] > 0.0:
-                self._loading[i] = t - float(np.clip(f / forces[k][2], 0.0, 1.0)) * ramp
 
     def _stay(self, t: float, leg: int) -> None:
         """The others cannot carry the wrench without ``leg`` (4.3): a step of the gait is called
         off and the leg loaded back from its present share; a lift asked for by the service
         starts its unloading over."""
         if self.mode == 'walk' and leg in self.gait.swings:
-            weight = self._ramp_weight(t, leg)
+            weight = self.support.weight(t, leg)
             self.gait.cancel(t, leg)
-            del self.lifted[leg]
-            self._unloading.pop(leg, None)
-            self._loading[leg] = t - weight * self.p['body_control.support_ramp_time']
+            del self.support.lifted[leg]
+            self.support.unloading.pop(leg, None)
+            self.support.loading[leg] = t - weight * self.p['body_control.support_ramp_time']
         else:
-            self._unloading[leg] = t
+            self.support.unloading[leg] = t
 
     def searching(self, t: float, legs: dict[int, LegInput], support: list[int]) -> list[int]:
         """Fresh, healthy legs without ground contact: sent down under a small force (5.3.5, Figs. 60-63)."""
         timeout = self.p['body_control.stale_leg_timeout']
-        return sorted(i for i, leg in legs.items() if i not in support and i not in self.lifted
+        return sorted(i for i, leg in legs.items() if i not in support and i not in self.support.lifted
                       and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and not leg.contact)
 
     def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float,
@@ -627,7 +561,7 @@ class BodyController:
         self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
         self._to_body = R.path_to_body(roll, pitch)
         self._feet_z = {i: float(legs[i].foot[2]) for i in support}
-        following = self._force_held() if self.leg_mode == 'decomposed' else set()   # joins where its foot comes to rest
+        following = self.support.force_held() if self.leg_mode == 'decomposed' else set()   # joins where its foot comes to rest
         self._anchors = {i: self._to_body.T @ legs[i].foot if i in following or i not in self._anchors
                          else self._anchors[i] for i in support}
         if self.mode in ('motion', 'walk'):
@@ -653,11 +587,6 @@ class BodyController:
         """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""
         return np.array([self._thrust.get(i, np.zeros(2)) for i in legs]).reshape(len(legs), 2)
 
-    def _force_held(self) -> set[int]:
-        """Decomposed legs under force control: loading (4.4), and for a whole ramp time after landing
-        even when the touch-down force let the ramp start near its end."""
-        return set(self._loading) | set(self._landed)
-
     def foot_targets(self) -> dict[int, np.ndarray]:
         """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.
 
@@ -677,7 +606,7 @@ class BodyController:
         """
         out = {}
         for i, a in self._anchors.items():
-            if self.leg_mode == 'decomposed' and i in self._force_held():
+            if self.leg_mode == 'decomposed' and i in self.support.force_held():
                 continue
             target = self._to_body @ a
             target[2] = -self.altitude_ref if self.leg_mode == 'position' else self._feet_z[i]

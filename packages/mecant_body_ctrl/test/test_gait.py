@@ -222,7 +222,7 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
     c.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
     out = c.step(t + 0.033, {i: LegInput(g.foot, g.joints, t + 0.033, g.contact) for i, g in legs.items()},
                  0.0, 0.0, np.zeros(3), Operator())
-    assert 1 not in c.gait.swings and 1 not in c.lifted
+    assert 1 not in c.gait.swings and 1 not in c.support.lifted
     assert out.forces[1][2] > 1000.0
     assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
 
