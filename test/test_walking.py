@@ -22,7 +22,7 @@ def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None
     def each(t):
         tr = m.sim.truth()
         rec.append((tr.position[0], tr.altitude, tr.roll, tr.pitch))
-        steps.update(m.body.gait.swings)
+        steps.update(m.body.walking.gait.swings)
         if forces is not None:
             forces.append((t, tr.foot_force.copy()))
         if feet is not None:

@@ -22,14 +22,13 @@ from . import gait as G
 from . import reference as R
 from .estimation import Estimator
 from .posture import Posture
-from .support import SENSOR_FAULTS, Support
+from .support import Support, fresh
+from .walking import Walking
 from .errors import InfeasibleDistribution
 
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
-SHIFT_SPEED = 0.05    # [m/s] a body waiting for a leg that cannot step moves over the other legs this fast
-REACH = 1.5          # a supporting foot may go this many CWV radii from its centre before the body waits
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
 
 
@@ -148,26 +147,22 @@ class BodyController:
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
         self.support = Support(p)
-        self.gait = G.Gait(G.GaitParams.from_params(p), np.asarray(p['machine.nominal_feet']), self.hips)
-        self._gait_targets: dict[int, np.ndarray] = {}
+        self.walking = Walking(p, np.asarray(p['machine.nominal_feet']), self.hips, self.cg)
         self._held = False
-        self._walk_scale = 1.0
-        self._motion_scale, self._reach_note = 1.0, ''     # motion mode's reach limit (_reach)
-        self._walk_shift = np.zeros(2)
 
     # --- configuration ------------------------------------------------------
     def set_mode(self, mode: str) -> None:
         if mode not in MODES:
             raise ValueError(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
         if self.mode == 'walk' and mode != 'walk':      # legs in the air come down and support
-            self.gait.reset()
-            self.support.lifted, self._gait_targets = {}, {}
+            self.walking.reset()
+            self.support.lifted = {}
         self.mode = mode
 
     def set_gait(self, kind: str) -> None:
         if kind not in G.KINDS:
             raise ValueError(f'unknown gait {kind!r}; expected one of {", ".join(G.KINDS)}')
-        self.gait = G.Gait(G.GaitParams(**{**self.gait.p.__dict__, 'kind': kind}), self.gait.centres, self.hips)
+        self.walking.set_gait(kind)
 
     def set_method(self, method: str, plane: str | None = None) -> None:
         if method not in METHODS:
@@ -273,85 +268,16 @@ class BodyController:
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
         if self.mode == 'walk':
-            self._walk(t, legs, op)
+            self.walking.plan(t, fresh(self.p, t, legs), op, self.support, self._held, self.altitude_ref,
+                              self.can_lift, (self._velocity, float(self._rate[2])))
         elif self.mode == 'motion':
-            self._reach(t, legs, op)
+            self.walking.reach(fresh(self.p, t, legs), op)
         self.support.unloading = {i: s for i, s in self.support.unloading.items() if i in self.support.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op)
         out.search = self.searching(t, legs, out.support)
-        out.swing = self._swing_targets(legs, out.support)
+        out.swing = self.walking.swing_targets(legs, out.support, self.support.lifted)
         self._held = out.held
         return out
-
-    def _walk(self, t: float, legs: dict[int, LegInput], op: Operator) -> None:
-        """Walk mode: the gait chooses the legs in the air (6.1) and their foot targets.
-
-        Steps are planned for the operator's velocity references (dead-man
-        held), not for the body's present speed, which waits for the legs.
-        """
-        timeout = self.p['body_control.stale_leg_timeout']
-        fresh = {i: leg for i, leg in legs.items() if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS}
-        velocity = np.asarray(op.velocity, float) if op.deadman else np.zeros(3)
-        yaw_rate = float(op.rate[2]) if op.deadman else 0.0
-        moving = bool(np.linalg.norm(velocity[:2]) > 1e-3 or abs(yaw_rate) > 1e-3)
-        if self._held:            # the last cycle could not carry the body: feet down, no new step
-            ground = [leg.foot[2] for i, leg in fresh.items() if i not in self.gait.swings and leg.contact]
-            self.gait.land_now(t, float(np.mean(ground)) if ground else -self.altitude_ref)
-            moving = False
-        targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
-                                   {i: leg.contact for i, leg in fresh.items()}, velocity, yaw_rate,
-                                   moving, lambda lift: self.can_lift(fresh, lift),
-                                   self.p['body_control.support_ramp_time'], carrying=self.support.before,
-                                   body_motion=(self._velocity, float(self._rate[2])))
-        self.support.lifted = {i: None for i in targets}
-        self._gait_targets = targets
-        # The body waits for its legs: the CWV is where the gait wants a foot, the reach (taken as
-        # REACH times the CWV radius) is where it must stop. With a supporting foot closer (in time)
-        # to that limit than half a step takes, the velocity references shrink with its duty time.
-        step = self.p['gait.swing_time'] + 2.0 * self.p['body_control.support_ramp_time']
-        limit = REACH * self.p['gait.cwv_radius']
-        duty = [G.duty_time(fresh[i].foot[:2], self.gait.centres[i - 1][:2],
-                            G.foot_velocity(fresh[i].foot, velocity, yaw_rate), limit)
-                for i in self.gait.duty if i not in targets]
-        self._walk_scale = float(np.clip(min(duty) / (0.5 * step), 0.0, 1.0)) if duty else 1.0
-        self._walk_shift = self._shift_over_support(fresh, moving and not targets and self._walk_scale == 0.0)
-
-    def _reach(self, t: float, legs: dict[int, LegInput], op: Operator) -> None:
-        """Motion mode moves the body over fixed feet: its velocity references shrink as a
-        supporting foot nears the edge of its CWV (``gait.cwv_radius`` about its nominal place),
-        so the body comes to rest before a leg runs out of reach. The slowing starts
-        ``body_control.workspace_horizon`` [s] before the edge (speed <= distance / horizon: the
-        body approaches the edge exponentially and never crosses it); motion back inwards is free.
-        """
-        timeout = self.p['body_control.stale_leg_timeout']
-        velocity = np.asarray(op.velocity, float) if op.deadman else np.zeros(3)
-        yaw_rate = float(op.rate[2]) if op.deadman else 0.0
-        left = [(G.duty_time(leg.foot[:2], self.gait.centres[i - 1][:2], G.foot_velocity(leg.foot, velocity, yaw_rate),
-                             self.p['gait.cwv_radius']), i)
-                for i, leg in legs.items() if leg.contact and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS]
-        time_left, leg = min(left, default=(math.inf, 0))
-        self._motion_scale = float(np.clip(time_left / self.p['body_control.workspace_horizon'], 0.0, 1.0))
-        self._reach_note = (f'motion slowed to {self._motion_scale:.2f}: leg {leg} {time_left:.2f} s from the edge of '
-                            f'its working volume' if self._motion_scale < 1.0 else '')
-
-    def _shift_over_support(self, legs: dict[int, LegInput], stuck: bool) -> np.ndarray:
-        """Velocity [m/s] that moves a waiting body over the legs that must carry it next.
-
-        The body waits for a foot at its reach, and that leg cannot step: the
-        others would leave the centre of gravity too close to the edge of
-        their polygon. The body is moved towards the centre of that polygon
-        until the step is possible (4.3: the body moved "to a position, where
-        force references are feasible").
-        """
-        if not stuck or not self.gait.duty:
-            return np.zeros(2)
-        urgent = min(self.gait.duty, key=self.gait.duty.get)
-        stay = [leg.foot for i, leg in legs.items() if i != urgent and leg.contact]
-        if len(stay) < 3:
-            return np.zeros(2)
-        away = FZ.support_centre(np.array(stay)) - self.cg[:2]
-        dist = float(np.linalg.norm(away))
-        return SHIFT_SPEED * away / dist * min(1.0, dist / 0.05) if dist > 1e-6 else np.zeros(2)
 
     def can_lift(self, legs: dict[int, LegInput], lift: list[int]) -> bool:
         """The free gait's test of a candidate support set (6.1): the legs that stay carry the weight.
@@ -383,19 +309,6 @@ class BodyController:
             return False
         return True
 
-    def _swing_targets(self, legs: dict[int, LegInput], support: list[int]) -> dict[int, np.ndarray]:
-        """Lifted legs off the support: on the gait's trajectory, else ``lift_height`` above where they left."""
-        out = {}
-        for i, target in self.support.lifted.items():
-            if i in support or i not in legs:
-                continue
-            if i in self._gait_targets:
-                target = self._gait_targets[i]
-            elif target is None:
-                target = self.support.lifted[i] = legs[i].foot + np.array([0.0, 0.0, self.p['body_control.lift_height']])
-            out[i] = target.copy()
-        return out
-
     def _step(self, t, legs, roll, pitch, gyro, op) -> BodyOutput:
         t0 = time.perf_counter()
         for name, v in (('roll', roll), ('pitch', pitch)):
@@ -419,12 +332,12 @@ class BodyController:
                                       sinkage=self.leg_mode != 'position')
         # Dead-man released: the velocity references ramp from full scale to zero in stop_time.
         ramp = dt / self.p['body_control.stop_time']
-        go = self._walk_scale if self.mode == 'walk' else self._motion_scale if self.mode == 'motion' else 1.0
-        if self.mode == 'motion' and self._reach_note:
-            msgs.append(self._reach_note)
+        go = self.walking.scale if self.mode in ('walk', 'motion') else 1.0
+        if self.mode == 'motion' and self.walking.note:
+            msgs.append(self.walking.note)
         want_v = go * op.velocity if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
         if self.mode == 'walk' and op.deadman:
-            want_v = want_v + np.r_[self._walk_shift, 0.0]
+            want_v = want_v + np.r_[self.walking.shift, 0.0]
         want_w = go * op.rate if (op.deadman and self.mode in ('motion', 'walk')) else np.zeros(3)
         vmax, wmax = np.asarray(self.p['body_control.max_speed']), np.asarray(self.p['body_control.max_rate'])
         self._velocity += np.clip(want_v - self._velocity, -ramp * vmax, ramp * vmax)
@@ -530,9 +443,9 @@ class BodyController:
         """The others cannot carry the wrench without ``leg`` (4.3): a step of the gait is called
         off and the leg loaded back from its present share; a lift asked for by the service
         starts its unloading over."""
-        if self.mode == 'walk' and leg in self.gait.swings:
+        if self.mode == 'walk' and leg in self.walking.gait.swings:
             weight = self.support.weight(t, leg)
-            self.gait.cancel(t, leg)
+            self.walking.gait.cancel(t, leg)
             del self.support.lifted[leg]
             self.support.unloading.pop(leg, None)
             self.support.loading[leg] = t - weight * self.p['body_control.support_ramp_time']
@@ -541,9 +454,8 @@ class BodyController:
 
     def searching(self, t: float, legs: dict[int, LegInput], support: list[int]) -> list[int]:
         """Fresh, healthy legs without ground contact: sent down under a small force (5.3.5, Figs. 60-63)."""
-        timeout = self.p['body_control.stale_leg_timeout']
-        return sorted(i for i, leg in legs.items() if i not in support and i not in self.support.lifted
-                      and t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS and not leg.contact)
+        return sorted(i for i, leg in fresh(self.p, t, legs).items() if i not in support and i not in self.support.lifted
+                      and not leg.contact)
 
     def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float,
                         roll: float, pitch: float) -> None:

@@ -12,9 +12,15 @@ import math
 
 import numpy as np
 
-__all__ = ['Support', 'SENSOR_FAULTS']
+__all__ = ['Support', 'SENSOR_FAULTS', 'fresh']
 
 SENSOR_FAULTS = (1, 3)   # LegState.FAULT_STALE_SENSORS, FAULT_BAD_INPUT: the leg's own readings are not to be trusted
+
+
+def fresh(p: dict, t: float, legs: dict) -> dict:
+    """The legs whose state is fresh (``body_control.stale_leg_timeout``) and whose sensors are trusted."""
+    timeout = p['body_control.stale_leg_timeout']
+    return {i: leg for i, leg in legs.items() if t - leg.stamp <= timeout and leg.fault not in SENSOR_FAULTS}
 
 
 class Support:

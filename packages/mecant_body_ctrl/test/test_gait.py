@@ -219,10 +219,10 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
         legs[i] = LegInput(CENTRES[i - 1] + [0, 0, 0.1], np.array([0.3, 0.3, 0.0]), t, contact=False)
     c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
     # Lifting leg 1 would leave 2, 5, 6, with the centre of gravity on the edge of their triangle.
-    c.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
+    c.walking.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
     out = c.step(t + 0.033, {i: LegInput(g.foot, g.joints, t + 0.033, g.contact) for i, g in legs.items()},
                  0.0, 0.0, np.zeros(3), Operator())
-    assert 1 not in c.gait.swings and 1 not in c.support.lifted
+    assert 1 not in c.walking.gait.swings and 1 not in c.support.lifted
     assert out.forces[1][2] > 1000.0
     assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
 
@@ -250,11 +250,11 @@ def test_a_body_waiting_for_a_leg_that_cannot_step_moves_over_the_others():
     feet = {i: CENTRES[i - 1] + [0.25, 0, 0] for i in range(1, 7)}   # 1-4, 6 stepped far ahead ...
     feet[5] = CENTRES[4] - [0.42, 0, 0]                                 # ... leg 5 is left at its reach
     legs = {i: LegInput(f, np.array([0.3, 0.3, 0.0]), 0.0) for i, f in feet.items()}
-    c.gait.duty = {i: (0.0 if i == 5 else 3.0) for i in feet}
+    c.walking.gait.duty = {i: (0.0 if i == 5 else 3.0) for i in feet}
     assert not c.can_lift(legs, [5])                         # without 5 the cg is at the polygon's edge
-    v = c._shift_over_support(legs, stuck=True)
+    v = c.walking.shift_over_support(legs, stuck=True)
     assert v[0] > 0.02 and np.linalg.norm(v) <= 0.05 + 1e-9  # forward, over the legs that stay
-    assert np.all(c._shift_over_support(legs, stuck=False) == 0.0)
+    assert np.all(c.walking.shift_over_support(legs, stuck=False) == 0.0)
 
 
 def test_a_transfer_the_rotary_cannot_follow_gets_a_longer_swing():
