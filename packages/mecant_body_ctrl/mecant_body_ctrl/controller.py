@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_IDLE, MODE_POSITION, MODE_SUPPORT, MODE_SWING
+from mecant_leg_ctrl.leg import MODE_IDLE
 
 from . import distribution as D
 from . import feasibility as FZ
@@ -22,11 +22,12 @@ from . import gait as G
 from . import reference as R
 from .estimation import Estimator
 from .posture import Posture
+from .schemes import FootPlaces, leg_commands
 from .support import Support, fresh
 from .walking import Walking
 from .errors import InfeasibleDistribution
 
-__all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS', 'leg_commands']
+__all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS']
 
 MODES = ('stand', 'motion', 'utility', 'walk')
 METHODS = ('pseudoinverse', 'two_phase', 'qp')
@@ -75,35 +76,6 @@ class BodyOutput:
     reference: np.ndarray = field(default_factory=lambda: np.zeros(6))   # velocity and rate references (ramped), body frame
 
 
-def leg_commands(out: BodyOutput, leg_mode: str, search_force: float) -> dict[int, tuple[int, np.ndarray, np.ndarray]]:
-    """What to send each leg: {leg: (LegCommand mode, force, position)}, body frame.
-
-    Supporting legs follow their force (``support``), their vertical force
-    and horizontal position (``decomposed``, 6.2; while being loaded, their
-    vertical force with no horizontal force: :meth:`BodyController.foot_targets`)
-    or their position alone (``position``, the baseline); legs in the air follow their swing target
-    (``MODE_SWING``: position control that sheds thrust as the foot touches down);
-    legs searching for the ground go down under ``search_force``.
-    """
-    zero = np.zeros(3)
-    cmds = {}
-    for i, f in out.forces.items():
-        f = np.asarray(f, float)
-        if leg_mode == 'decomposed' and i in out.positions:
-            cmds[i] = (MODE_DECOMPOSED, f, out.positions[i])
-        elif leg_mode == 'position' and i in out.positions:
-            cmds[i] = (MODE_POSITION, f, out.positions[i])
-        elif leg_mode == 'decomposed':
-            cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, f[2]]), zero)
-        else:
-            cmds[i] = (MODE_SUPPORT, f, zero)
-    for i, target in out.swing.items():
-        cmds[i] = (MODE_SWING, zero, np.asarray(target, float))
-    for i in out.search:
-        cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero)
-    return cmds
-
-
 @dataclass
 class Cycle:
     """What one cycle sends: a command for every leg (1..6), the output it came from (None when
@@ -139,10 +111,7 @@ class BodyController:
         self._last_t = None
         self._last_forces: dict[int, np.ndarray] = {}
         self._last_wrench = np.zeros(6)
-        self._anchors: dict[int, np.ndarray] = {}           # leg -> foot place, path frame (6.2)
-        self._to_body = np.eye(3)
-        self._feet_z: dict[int, float] = {}
-        self._thrust: dict[int, np.ndarray] = {}
+        self.places = FootPlaces(p)
         self.leg_mode = p['body_control.leg_mode']
         self._velocity = np.zeros(3)
         self._rate = np.zeros(3)
@@ -322,13 +291,15 @@ class BodyController:
         support = self.support.select(t, legs)
         msgs: list[str] = []
         f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
-        self._update_anchors(legs, support, dt, f_roll, f_pitch)
+        self.estimator.odometry({i: legs[i].foot for i in support}, dt)   # for the velocity feedback
+        self.places.update(legs, support, dt, f_roll, f_pitch, self.leg_mode, self.support.force_held(),
+                           (self._velocity, float(self._rate[2])) if self.mode in ('motion', 'walk') else None)
         roll, pitch = f_roll, f_pitch
         if len(support) < 3:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
         feet = np.array([legs[i].foot for i in support])
         joints = np.array([legs[i].joints for i in support])
-        alt = self.estimator.altitude(feet, self._to_body, support, {i: float(legs[i].force[2]) for i in support},
+        alt = self.estimator.altitude(feet, self.places.to_body, support, {i: float(legs[i].force[2]) for i in support},
                                       sinkage=self.leg_mode != 'position')
         # Dead-man released: the velocity references ramp from full scale to zero in stop_time.
         ramp = dt / self.p['body_control.stop_time']
@@ -359,7 +330,7 @@ class BodyController:
         cg_xy = self.cg[:2]
         failed = []
 
-        thrust = self._thrusts(support)
+        thrust = self.places.thrusts(support)
 
         def distribute(f, w, j=joints, h=thrust):
             try:
@@ -414,7 +385,7 @@ class BodyController:
         self._last_forces, self._last_wrench = result, wrench
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
                           self.posture.states, time.perf_counter() - t0, messages=msgs + feas.messages,
-                          positions=self.foot_targets(), reference=np.r_[self._velocity, self._rate])
+                          positions=self._places(), reference=np.r_[self._velocity, self._rate])
 
     def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
         """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time.
@@ -457,73 +428,9 @@ class BodyController:
         return sorted(i for i, leg in fresh(self.p, t, legs).items() if i not in support and i not in self.support.lifted
                       and not leg.contact)
 
-    def _update_anchors(self, legs: dict[int, LegInput], support: list[int], dt: float,
-                        roll: float, pitch: float) -> None:
-        """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.
-
-        The places are kept in the path frame (level, 4.1.3), so a body that
-        rolls or pitches over its feet does not drag them along with it. In
-        motion and walk modes they move against the body's velocity and yaw
-        rate references, so the body sways, turns and walks over its feet. In
-        decomposed mode they also yield to the legs' internal thrusts
-        (``body_control.decomposed_admittance``).
-        """
-        self.estimator.odometry({i: legs[i].foot for i in support}, dt)   # for the velocity feedback
-        a = self.p['body_control.thrust_filter']      # measured and filtered horizontal thrusts (6.2)
-        self._thrust = {i: self._thrust.get(i, legs[i].force[:2]) * (1 - a) + a * legs[i].force[:2] for i in support}
-        self._to_body = R.path_to_body(roll, pitch)
-        self._feet_z = {i: float(legs[i].foot[2]) for i in support}
-        following = self.support.force_held() if self.leg_mode == 'decomposed' else set()   # joins where its foot comes to rest
-        self._anchors = {i: self._to_body.T @ legs[i].foot if i in following or i not in self._anchors
-                         else self._anchors[i] for i in support}
-        if self.mode in ('motion', 'walk'):
-            c, s_ = np.cos(-self._rate[2] * dt), np.sin(-self._rate[2] * dt)
-            for a in self._anchors.values():
-                a[:2] = np.array([[c, -s_], [s_, c]]) @ a[:2] - self._velocity[:2] * dt
-        gain = self.p['body_control.decomposed_admittance']
-        if self.leg_mode == 'decomposed' and gain > 0.0 and len(support) >= 2:
-            # Feet on the ground cannot follow position targets that disagree: the loops then
-            # push against each other. Each place yields to its thrust beyond its share of the
-            # total, the share in proportion to the leg's vertical force (horizontal forces
-            # parallel to the resultant, 4.3.1): the legs push the body, not one another, and
-            # a lightly loaded foot is not asked to push as hard as a heavily loaded one.
-            thrust = {i: (self._to_body.T @ np.r_[self._thrust[i], 0.0])[:2] for i in support}
-            total = np.sum(list(thrust.values()), axis=0)
-            load = {i: max(float(legs[i].force[2]), 0.0) for i in support}
-            weight = sum(load.values())
-            for i in support:
-                share = load[i] / weight if weight > 0.0 else 1.0 / len(support)
-                self._anchors[i][:2] += gain * (thrust[i] - share * total) * dt
-
-    def _thrusts(self, legs: list[int]) -> np.ndarray:
-        """Filtered measured horizontal foot forces of ``legs`` (N, 2), body frame."""
-        return np.array([self._thrust.get(i, np.zeros(2)) for i in legs]).reshape(len(legs), 2)
-
-    def foot_targets(self) -> dict[int, np.ndarray]:
-        """Support-leg position targets in the body frame: decomposed (6.2) and the position baseline.
-
-        Decomposed: the anchor's place at the foot's present height (only the
-        horizontal actuators follow it). A leg in its loading ramp (4.4) has
-        none: it is force-controlled with no horizontal force, and its anchor
-        follows the foot until the ramp ends, and for a whole ramp time after
-        the landing even when the touch-down force let the ramp end sooner
-        (``_force_held``; graph walk_soft seeds 0-7: 0.21-0.35 -> 0.18-0.29).
-        Held at the place where it joined, its position loops braced a foot
-        still moving from the swing against soil that did not yet carry it
-        (max F_t/F_n, 60 s graph runs: walk_soft seeds 0-7 median 0.365 ->
-        0.34, walk_hole seeds 0-3 median 0.62 -> 0.31; offline walk_soft
-        seeds 0-3 mean 0.38 -> 0.33). The baseline holds every foot at the
-        altitude reference below the body, as the machine stood before force
-        control: no force feedback at all.
-        """
-        out = {}
-        for i, a in self._anchors.items():
-            if self.leg_mode == 'decomposed' and i in self.support.force_held():
-                continue
-            target = self._to_body @ a
-            target[2] = -self.altitude_ref if self.leg_mode == 'position' else self._feet_z[i]
-            out[i] = target
-        return out
+    def _places(self) -> dict[int, np.ndarray]:
+        """This cycle's position targets of the supporting feet (decomposed and position schemes)."""
+        return self.places.targets(self.leg_mode, self.altitude_ref, self.support.force_held())
 
     def _hold(self, t0, support, roll, pitch, msgs) -> BodyOutput:
         held = {i: f for i, f in self._last_forces.items() if i in support}
@@ -531,4 +438,4 @@ class BodyController:
         wrench = self._last_wrench if held else np.zeros(6)     # what the held forces were ordered for
         return BodyOutput(held, wrench.copy(), np.zeros(6), feas, 0.0, support, float('nan'), roll, pitch,
                           (0, 0, 0), time.perf_counter() - t0, held=True, messages=msgs,
-                          positions=self.foot_targets())
+                          positions=self._places())

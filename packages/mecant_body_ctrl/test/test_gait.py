@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from mecant_body_ctrl import gait as G
-from mecant_body_ctrl.controller import BodyController, LegInput, Operator, leg_commands
+from mecant_body_ctrl.controller import BodyController, LegInput, Operator
+from mecant_body_ctrl.schemes import leg_commands
 from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_SUPPORT
 from mecant_leg_ctrl import params
 
