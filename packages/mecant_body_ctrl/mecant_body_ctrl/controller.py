@@ -1,9 +1,17 @@
 """The body controller's cycle, without ROS (thesis Ch. 4, 6.1).
 
 :class:`BodyController` turns the leg states, the attitude and the operator's
-inputs into leg force references: wrench reference (``reference``), support
-set, distribution (``distribution``) and feasibility handling
-(``feasibility``). The node only translates messages; time is passed in.
+inputs into leg commands. Each concern has its own module: the support set
+and its ramps (``support``), attitude, altitude and odometry
+(``estimation``), the posture loops (``posture``), walking and motion's
+reach (``walking``), the schemes' foot places and leg commands
+(``schemes``), the wrench terms (``reference``), the distribution
+(``distribution``) and its feasibility check (``feasibility``). This module
+orchestrates one cycle and keeps the distribution's fallback chain (4.3: the
+operator's share scaled, the QP where a closed form would pull a leg, the
+last safe forces held), with the cycle's input and output types; together
+that is over 350 lines, kept in one place so that one cycle reads top to
+bottom. The node only translates messages; time is passed in.
 """
 from __future__ import annotations
 
