@@ -16,8 +16,8 @@ import numpy as np
 
 from mecant_body_ctrl import distribution as D
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator
-from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl import params
+from mecant_config import kinematics as K
+from mecant_config import params
 
 
 def timeit(fn, cases, repeat=3):

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 from mecant_leg_ctrl.leg import Command, LegController, Reading, MODE_SUPPORT
 from mecant_sim import hydraulics as H
 

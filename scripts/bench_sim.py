@@ -19,7 +19,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.experimental import EventsExecutor
 
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 from mecant_sim.hydraulics import HydraulicModel
 from mecant_sim.node import SimulatorNode, _time_msg, spin_until
 from mecant_sim.simulation import Simulation

@@ -21,7 +21,7 @@ from mecant_bringup.digest import offline_digest
 from mecant_bringup.graph import record_run
 from mecant_bringup.processes import record_processes
 from mecant_bringup.runs import available_runs, load_run
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 MODES = {
     'offline': lambda run, d, seed, o: (None, [], offline_digest(run, d, seed=seed, overrides=o)),

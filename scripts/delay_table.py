@@ -20,7 +20,7 @@ import sys
 
 from mecant_bringup import analysis as A
 from mecant_bringup.runs import available_runs, load_run
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 HOPS = ('sensor', 'valve', 'state', 'command')
 

@@ -20,7 +20,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup import faults as F
 from mecant_bringup.graph import record_run
 from mecant_bringup.runs import load_run
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 
 def outside_rows(out: str) -> list[tuple[str, str, str]]:

@@ -19,8 +19,8 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
-from mecant_leg_ctrl import params as P  # noqa: E402
-from mecant_sim import experiments as E  # noqa: E402
+from mecant_config import params as P  # noqa: E402
+from mecant_bringup import experiments as E  # noqa: E402
 
 THESIS_TABLE3 = {'leg_control.ff_small_change': [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0],
                  'leg_control.ff_large_change': [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]}

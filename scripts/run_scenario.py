@@ -25,7 +25,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
 from mecant_bringup.processes import record_processes
 from mecant_bringup.runs import RunError, available_runs, load_run
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 HERE = pathlib.Path(__file__).resolve().parent
 

@@ -18,7 +18,7 @@ import argparse
 import sys
 
 from mecant_bringup.offline import BASELINE_SWING, swing_transfer, transfer_time
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 
 def main() -> int:

@@ -30,9 +30,9 @@ import time
 
 import numpy as np
 
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 from mecant_leg_ctrl.force_control import performance_index
-from mecant_sim import experiments as E
+from mecant_bringup import experiments as E
 
 GAINS = np.geomspace(3e-5, 3e-3, 25)           # [V/(N s)] I-gain grid
 COMPENSATIONS = np.arange(-600.0, 601.0, 25.0)  # [N] Table 3 grid

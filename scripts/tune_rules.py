@@ -23,7 +23,7 @@ import numpy as np
 from mecant_bringup import analysis as A
 from mecant_bringup.offline import OfflineMachine
 from mecant_bringup.runs import load_run
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 RANGES = dict(att_acc=(2500, 9000), att_slope=(5e4, 4e5), att_bd=(0.01, 0.06), att_bf=(800, 5000), att_d=(0, 2e4),
               alt_acc=(1500, 5000), alt_bd=(0.015, 0.08), alt_bf=(800, 4000), alt_slope=(0, 1.5e5), alt_d=(0, 2.5e4))

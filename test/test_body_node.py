@@ -7,8 +7,8 @@ from sensor_msgs.msg import Imu
 
 from mecant_bringup.testing import sim_time_overrides
 from mecant_body_ctrl.node import BodyControllerNode
-from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl import params
+from mecant_config import kinematics as K
+from mecant_config import params
 from mecant_msgs.msg import LegCommand, LegState
 from mecant_msgs.srv import SetAltitude, SetDistributionMethod
 

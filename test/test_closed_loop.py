@@ -5,7 +5,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup.graph import MachineGraph
 from mecant_bringup.recorder import BagRecorder
 from mecant_bringup.runs import load_run
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 SHARE = P['machine.mass'] * P['machine.gravity'] / 6

@@ -8,8 +8,8 @@ from mecant_bringup import analysis as A
 from mecant_bringup import faults as F
 from mecant_bringup.graph import record_run
 from mecant_bringup.runs import load_run
-from mecant_leg_ctrl import params
-from mecant_leg_ctrl.timing import to_ns
+from mecant_config import params
+from mecant_config.timing import to_ns
 
 P = params.load()
 

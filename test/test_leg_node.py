@@ -7,7 +7,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 
 from mecant_bringup.testing import sim_time_overrides
-from mecant_leg_ctrl import params
+from mecant_config import params
 from mecant_leg_ctrl.node import LegControllerNode
 from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 

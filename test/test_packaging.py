@@ -7,7 +7,7 @@ import sys
 import pytest
 
 PACKAGES = pathlib.Path(__file__).resolve().parents[1] / 'packages'
-PYTHON = ['mecant_leg_ctrl', 'mecant_body_ctrl', 'mecant_sim', 'mecant_bringup']
+PYTHON = ['mecant_config', 'mecant_leg_ctrl', 'mecant_body_ctrl', 'mecant_sim', 'mecant_bringup']
 #: import name -> rosdep key, for what is not a ROS package of the same name
 KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'scipy': 'python3-scipy', 'osqp': 'python3-osqp-pip',
         'numba': 'python3-numba', 'pybullet': 'python3-pybullet-pip', 'rosbags': 'python3-rosbags-pip',
@@ -32,3 +32,10 @@ def test_package_xml_declares_every_import(package):
     declared = set(re.findall(r'<(?:exec_)?depend>([^<]+)</(?:exec_)?depend>', xml))
     missing = sorted(KEYS.get(name, name) for name in imports(package) if KEYS.get(name, name) not in declared)
     assert not missing, f'{package}/package.xml lacks {missing}'
+
+
+def test_reading_a_bag_needs_no_rclpy():
+    """scripts/plot_bag.py and the metrics run where only the bag is (no ROS 2 installed)."""
+    import subprocess
+    code = 'import sys, mecant_bringup.analysis; sys.exit("rclpy" in sys.modules)'
+    assert subprocess.run([sys.executable, '-c', code]).returncode == 0, 'mecant_bringup.analysis imports rclpy'

@@ -3,7 +3,7 @@
 import pytest
 import yaml
 
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
 
 def test_default_file_loads_and_matches_schema():

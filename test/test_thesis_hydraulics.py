@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from mecant_leg_ctrl import params
-from mecant_sim import experiments as E
+from mecant_config import params
+from mecant_bringup import experiments as E
 
 P = params.load()
 
@@ -53,3 +53,19 @@ def test_the_four_controllers_compare_as_in_5_3_5():
     tail = step['servo_t'] > step['servo_t'][-1] - 0.5
     hybrid_error = np.mean(step['servo_est'][tail] - 3000.0)
     assert abs(hybrid_error) > 3 * abs(np.mean(pi['servo_est'][tail] - 3000.0)) + 50.0
+
+
+def test_blocked_port_swings_over_3_percent_of_the_span():
+    """Fig. 35: 3 % of the 10 V span swings a blocked port 0 -> supply."""
+    assert E.blocked_port_swing(P) == pytest.approx(0.30, abs=0.06)
+
+
+def test_unloaded_vertical_piston_runs_about_300_mm_s_at_full_opening():
+    assert E.unloaded_speed(P, 1) == pytest.approx(0.30, rel=0.15)   # 5.3.5
+
+
+def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
+    """Fig. 44: 20 -> 50 mV gives a first-order-like rise of about 4 s (ours 2.8 s, see docs)."""
+    r = E.fig44_open_loop(P)
+    assert 2.0 < r['tau'] < 6.0
+    assert r['step_to'] > r['step_from']

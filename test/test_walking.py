@@ -7,7 +7,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
 from mecant_bringup.offline import OfflineMachine
 from mecant_bringup.runs import load_run
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 
 def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None, forces=None, feet=None):

@@ -73,7 +73,7 @@ want="$(cat "$repo"/packages/*/setup.py | sha256sum | cut -c1-16)"
 stamp="$venv/.mecant-packages"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   echo "setup: editable install of the Python packages"
-  for pkg in mecant_leg_ctrl mecant_sim mecant_body_ctrl mecant_bringup; do
+  for pkg in mecant_config mecant_leg_ctrl mecant_sim mecant_body_ctrl mecant_bringup; do
     "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-deps \
       --no-build-isolation -e "$repo/packages/$pkg"
   done

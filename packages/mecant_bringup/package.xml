@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>mecant_msgs</exec_depend>
+  <exec_depend>mecant_config</exec_depend>
   <exec_depend>mecant_leg_ctrl</exec_depend>
   <exec_depend>mecant_body_ctrl</exec_depend>
   <exec_depend>mecant_sim</exec_depend>

@@ -3,7 +3,7 @@
 <package format="3">
   <name>mecant_leg_ctrl</name>
   <version>0.1.0</version>
-  <description>Leg kinematics (App. A), pressure-based force estimation and hydraulic force controllers (Ch. 5) of MECANT I; the machine parameter file.</description>
+  <description>Leg kinematics (App. A), pressure-based force estimation and hydraulic force controllers (Ch. 5) of MECANT I, and the leg controller node.</description>
   <maintainer email="mecant@example.org">MECANT I force-control developers</maintainer>
   <license>Apache-2.0</license>
 
@@ -12,6 +12,7 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>mecant_msgs</exec_depend>
+  <exec_depend>mecant_config</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -1,5 +1,4 @@
 """ament_python package mecant_leg_ctrl; the version is read from package.xml (one place)."""
-import glob
 import re
 
 from setuptools import find_packages, setup
@@ -14,7 +13,6 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob.glob('config/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -16,7 +16,7 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>mecant_msgs</exec_depend>
-  <exec_depend>mecant_leg_ctrl</exec_depend>
+  <exec_depend>mecant_config</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

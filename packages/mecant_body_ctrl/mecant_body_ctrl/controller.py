@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mecant_leg_ctrl import kinematics as K
+from mecant_config import kinematics as K
 from mecant_leg_ctrl.leg import MODE_IDLE
 
 from . import distribution as D

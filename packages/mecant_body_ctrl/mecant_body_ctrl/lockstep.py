@@ -1,11 +1,11 @@
 """The body controller's cycle instants in lockstep (no rclpy): which IMU sample, which leg
-states and which operator input each cycle uses (:mod:`mecant_leg_ctrl.timing`). The body node
+states and which operator input each cycle uses (:mod:`mecant_config.timing`). The body node
 and the offline runner both ask :meth:`BodyLockstep.next`."""
 from __future__ import annotations
 
 import numpy as np
 
-from mecant_leg_ctrl.timing import Inbox, Transport, grids, to_ns
+from mecant_config.timing import Inbox, Transport, grids, to_ns
 
 from .controller import LegInput, Operator
 

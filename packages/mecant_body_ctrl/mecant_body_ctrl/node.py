@@ -24,8 +24,8 @@ from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
-from mecant_leg_ctrl.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from mecant_leg_ctrl.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
+from mecant_config.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
+from mecant_config.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
@@ -55,7 +55,7 @@ class BodyControllerNode(Node):
         read_only = lambda text: ParameterDescriptor(description=text, read_only=True)  # noqa: E731
         self.lockstep = self.declare_parameter('lockstep', False, read_only(
             'deterministic lockstep: run each cycle instant once its IMU sample and leg states have arrived '
-            '(mecant_leg_ctrl.timing), not on a timer')).value
+            '(mecant_config.timing), not on a timer')).value
         operator = self.declare_parameter('lockstep_operator', False, read_only(
             'lockstep: also wait for the scripted operator\'s /joy of each instant (the run driver)')).value
         self.core = BodyController(p)

@@ -112,7 +112,7 @@ def test_qp_satisfies_every_constraint_or_says_infeasible():
 
 
 def test_qp_respects_actuator_limits():
-    from mecant_leg_ctrl import kinematics as K
+    from mecant_config import kinematics as K
     hips = np.array([[0.715, 0.45, 0], [0, -0.45, 0], [-0.715, 0.45, 0]])
     joints = np.array([K.inverse(f - h) for f, h in zip(LIST1_FEET, hips)])
     jac = np.array([K.jacobian(j) for j in joints])

@@ -6,7 +6,7 @@ import pytest
 
 from mecant_body_ctrl import reference as R
 from mecant_body_ctrl.estimation import Estimator
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 DT = P['body_control.period']

@@ -8,7 +8,7 @@ from mecant_body_ctrl import gait as G
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator
 from mecant_body_ctrl.schemes import leg_commands
 from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_SUPPORT
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 CENTRES = np.asarray(P['machine.nominal_feet']).reshape(6, 3)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from mecant_body_ctrl.posture import Posture
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 DT = P['body_control.period']

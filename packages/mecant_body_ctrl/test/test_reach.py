@@ -4,7 +4,7 @@ import pytest
 
 from mecant_body_ctrl.controller import LegInput, Operator
 from mecant_body_ctrl.walking import Walking
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 CENTRES = np.asarray(P['machine.nominal_feet']).reshape(6, 3)

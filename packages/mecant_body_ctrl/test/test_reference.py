@@ -6,8 +6,8 @@ from numpy.testing import assert_allclose
 from mecant_body_ctrl import feasibility as FZ
 from mecant_body_ctrl import reference as R
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator
-from mecant_leg_ctrl import kinematics as K
-from mecant_leg_ctrl import params
+from mecant_config import kinematics as K
+from mecant_config import params
 
 
 def test_gravity_wrench_level_and_tilted():

@@ -5,7 +5,7 @@ import pytest
 from mecant_body_ctrl.controller import BodyOutput, LegInput
 from mecant_body_ctrl.feasibility import Feasibility
 from mecant_body_ctrl.schemes import FootPlaces, leg_commands
-from mecant_leg_ctrl import params
+from mecant_config import params
 from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_POSITION, MODE_SUPPORT, MODE_SWING
 
 P = params.load()

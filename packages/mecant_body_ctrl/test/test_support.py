@@ -4,7 +4,7 @@ import pytest
 
 from mecant_body_ctrl.controller import LegInput
 from mecant_body_ctrl.support import Support
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 RAMP = P['body_control.support_ramp_time']

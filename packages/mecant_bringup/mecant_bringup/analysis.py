@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from rosbags.rosbag2 import Reader
 
-from .recorder import typestore
+from .bagtypes import typestore
 
 __all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'plot']
 

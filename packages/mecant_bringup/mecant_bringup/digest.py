@@ -60,8 +60,8 @@ def listen(node) -> TruthDigest:
     from nav_msgs.msg import Odometry
     from geometry_msgs.msg import WrenchStamped
     from std_msgs.msg import Float64MultiArray
-    from mecant_leg_ctrl.ros_params import lockstep_qos
-    from mecant_leg_ctrl.timing import stamp_ns
+    from mecant_config.ros_params import lockstep_qos
+    from mecant_config.timing import stamp_ns
     d = TruthDigest()
     qos = lockstep_qos(depth=1000)
 
@@ -82,8 +82,8 @@ def listen(node) -> TruthDigest:
 
 def offline_digest(run, duration: float, *, seed: int = 0, overrides: dict | None = None) -> str:
     """The truth digest of ``run`` played ``duration`` s by the offline runner."""
-    from mecant_leg_ctrl import params as P
-    from mecant_leg_ctrl.timing import to_ns
+    from mecant_config import params as P
+    from mecant_config.timing import to_ns
     from .offline import OfflineMachine
     m = OfflineMachine(P.load(overrides={**(overrides or {}), 'transport.seed': seed}), run.scenario, seed, run=run)
     try:

@@ -19,8 +19,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, Joy
 
-from mecant_leg_ctrl.ros_params import drain, lockstep_qos
-from mecant_leg_ctrl.timing import NS, grids, stamp_ns, to_s
+from mecant_config.ros_params import drain, lockstep_qos
+from mecant_config.timing import NS, grids, stamp_ns, to_s
 from mecant_msgs.msg import BodyState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SimEvent
 
@@ -66,7 +66,7 @@ class RunDriver:
         self._advance()
 
     def _watchdog(self) -> None:
-        """Take what waits in the driver's subscriptions (:func:`~mecant_leg_ctrl.ros_params.drain`)
+        """Take what waits in the driver's subscriptions (:func:`~mecant_config.ros_params.drain`)
         once it has made no progress for a moment."""
         if time.monotonic() - self._since > 0.02:
             drain(self.node, ('/imu', '/body/state'))

@@ -5,7 +5,7 @@ console scripts: one rclpy context on a DDS domain of its own (leased,
 :func:`mecant_bringup.testing.lease_domain`, unless one is given), one
 EventsExecutor serving every node, the simulator's physics stepped by a
 wall timer of the simulator node (``SimulatorNode.start``). The graph runs
-in the deterministic lockstep of :mod:`mecant_leg_ctrl.timing`: every
+in the deterministic lockstep of :mod:`mecant_config.timing`: every
 controller computes each of its instants on the inputs the stamps and the
 configured transport delays name, so a run is a function of its run file
 and seed, whatever the speed and the order callbacks are served in. With a
@@ -26,9 +26,9 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from mecant_body_ctrl.node import BodyControllerNode
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 from mecant_leg_ctrl.node import LegControllerNode
-from mecant_leg_ctrl.timing import to_ns
+from mecant_config.timing import to_ns
 from mecant_sim.node import SimulatorNode, spin_until
 
 from .digest import listen

@@ -25,7 +25,7 @@ from mecant_body_ctrl.inputs import attitude_from_quaternion, leg_input, operato
 from mecant_body_ctrl.lockstep import BodyLockstep
 from mecant_leg_ctrl.leg import MODE_SWING, Command, LegController, Reading, Status
 from mecant_leg_ctrl.lockstep import LegLockstep
-from mecant_leg_ctrl.timing import grids, to_ns, to_s
+from mecant_config.timing import grids, to_ns, to_s
 from mecant_sim.lockstep import ValveLockstep
 from mecant_sim.simulation import Simulation, quaternion_from_roll_pitch
 

@@ -109,7 +109,7 @@ class Probe:
 
 
 def _params() -> list[str]:
-    from mecant_leg_ctrl.params import default_path
+    from mecant_config.params import default_path
     return ['--params-file', str(default_path())]
 
 
@@ -169,7 +169,7 @@ def rogue_command_publisher(leg: int = 3, burst: float = 2.0, settle: float = 3.
     controller's, stamped at the graph's time, from a second publisher. Returns whether the
     leg's diagnostics named both publishers, when [s after the burst] the leg supported again,
     and the largest attitude [deg] from the burst on."""
-    from mecant_leg_ctrl.ros_params import lockstep_qos
+    from mecant_config.ros_params import lockstep_qos
     from mecant_msgs.msg import LegCommand
     bad = ((LegCommand.MODE_SUPPORT, math.nan), (9, 8e3), (255, 8e3), (LegCommand.MODE_SUPPORT, 1e9),
            (LegCommand.MODE_SUPPORT, 0.0))

@@ -16,7 +16,7 @@ import sys
 import time
 from typing import Callable
 
-from mecant_leg_ctrl.timing import to_ns
+from mecant_config.timing import to_ns
 
 __all__ = ['start_graph', 'stop_graph', 'record_processes']
 
@@ -95,7 +95,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    from mecant_leg_ctrl import params as P
+    from mecant_config import params as P
     from .digest import listen
     from .driver import RunDriver
     from .recorder import BagRecorder

@@ -43,7 +43,7 @@ def _marker(request) -> tuple[tuple, dict]:
 @pytest.fixture
 def mecant_params(request) -> dict:
     """The machine parameters, with the ``mecant_run`` marker's overrides."""
-    from mecant_leg_ctrl import params as P
+    from mecant_config import params as P
     return P.load(overrides=_marker(request)[1].get('overrides'))
 
 

@@ -31,29 +31,10 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, DurabilityPolicy
 from rosbags.rosbag2 import Writer
 from rosbags.rosbag2.enums import StoragePlugin
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+from .bagtypes import typestore
 
 __all__ = ['BagRecorder', 'recover', 'typestore']
-
-_TYPESTORE = None
-
-
-def typestore():
-    """The ROS 2 Jazzy typestore with mecant_msgs added (from its installed .msg files)."""
-    global _TYPESTORE
-    if _TYPESTORE is None:
-        store = get_typestore(Stores.ROS2_JAZZY)
-        try:
-            from ament_index_python.packages import get_package_share_directory
-            share = pathlib.Path(get_package_share_directory('mecant_msgs')) / 'msg'
-        except Exception:   # source tree fallback
-            share = pathlib.Path(__file__).resolve().parents[2] / 'mecant_msgs' / 'msg'
-        types = {}
-        for f in sorted(share.glob('*.msg')):
-            types.update(get_types_from_msg(f.read_text(), f'mecant_msgs/msg/{f.stem}'))
-        store.register(types)
-        _TYPESTORE = store
-    return _TYPESTORE
 
 
 @dataclass

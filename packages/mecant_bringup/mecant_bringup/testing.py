@@ -132,7 +132,7 @@ class Machine:
     def __init__(self, run=None, *, scenario: str = 'flat', seed: int = 0, overrides: dict | None = None,
                  processes: bool = False, bag: str | os.PathLike | None = None, history: int = 20000):
         from .runs import Run, load_run
-        from mecant_leg_ctrl import params as P
+        from mecant_config import params as P
         if run is None:
             run = Run(name='test', scenario=scenario, duration=3600.0)
         elif not isinstance(run, Run):
@@ -281,7 +281,7 @@ class Machine:
 
     def digest(self) -> str:
         """The truth digest up to now (:mod:`mecant_bringup.digest`): equal runs, equal digests."""
-        from mecant_leg_ctrl.timing import to_ns
+        from mecant_config.timing import to_ns
         until = to_ns(self.t)
         need = until // to_ns(self.params['sim.sensor_period'])
         end = time.monotonic() + 5.0          # the last instants' truth may still be on its way

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import kinematics as K
+from mecant_config import kinematics as K
 from .force_control import estimate_force, make_controller, make_feedforward
 
 __all__ = ['LegController', 'Reading', 'Command', 'Status', 'MODE_IDLE', 'MODE_SUPPORT', 'MODE_DECOMPOSED',

@@ -1,10 +1,10 @@
 """One leg's servo instants in lockstep (no rclpy): which sensor sample and which body command
-each servo cycle uses (:mod:`mecant_leg_ctrl.timing`). The leg node and the offline runner
+each servo cycle uses (:mod:`mecant_config.timing`). The leg node and the offline runner
 both ask :meth:`LegLockstep.next`, so both run each cycle on the same inputs."""
 from __future__ import annotations
 
 from .leg import Command, Reading
-from .timing import Inbox, Transport, grids
+from mecant_config.timing import Inbox, Transport, grids
 
 __all__ = ['LegLockstep']
 

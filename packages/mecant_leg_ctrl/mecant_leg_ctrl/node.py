@@ -29,8 +29,8 @@ from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 
 from .leg import Command, LegController, Reading
 from .lockstep import LegLockstep
-from .ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from .timing import NS, Patience, arrival_stamp, stamp_ns, to_s
+from mecant_config.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
+from mecant_config.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
 
 PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
 
@@ -47,7 +47,7 @@ class LegControllerNode(Node):
         p = declare_machine_parameters(self, PREFIXES)
         self.lockstep = self.declare_parameter('lockstep', False, ParameterDescriptor(
             description='deterministic lockstep: run each servo instant once its sensor sample and body command '
-                        'have arrived (mecant_leg_ctrl.timing), not on a timer', read_only=True)).value
+                        'have arrived (mecant_config.timing), not on a timer', read_only=True)).value
         self.core = LegController(p, self.leg_id)
         self.schedule = LegLockstep(p, self.leg_id)
         self.timeout = 1.5 * p['transport.timeout']     # longer than the body waits for a silent leg

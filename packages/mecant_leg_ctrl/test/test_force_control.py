@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from mecant_leg_ctrl import params
+from mecant_config import params
 from mecant_leg_ctrl import force_control as F
 
 P = params.load()

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from mecant_leg_ctrl import kinematics as K
+from mecant_config import kinematics as K
 from mecant_leg_ctrl import leg as L
-from mecant_leg_ctrl import params
+from mecant_config import params
 
 P = params.load()
 DT = P['leg_control.servo_period']

@@ -1,11 +1,11 @@
 """The simulator's side of the lockstep (no rclpy): which valve command acts from which physics
-instant (:mod:`mecant_leg_ctrl.timing`). The simulator node and the offline runner both ask
+instant (:mod:`mecant_config.timing`). The simulator node and the offline runner both ask
 :meth:`ValveLockstep.due` at every physics step boundary."""
 from __future__ import annotations
 
 import numpy as np
 
-from mecant_leg_ctrl.timing import Inbox, Transport, grids
+from mecant_config.timing import Inbox, Transport, grids
 
 __all__ = ['ValveLockstep']
 

@@ -38,9 +38,9 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, Joy
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension
 
-from mecant_leg_ctrl.params import ParameterError
-from mecant_leg_ctrl.ros_params import declare_machine_parameters, drain, lockstep_qos, stop_on_signals, wants_help
-from mecant_leg_ctrl.timing import NS, Patience, grids, stamp_ns, to_ns, to_s
+from mecant_config.params import ParameterError
+from mecant_config.ros_params import declare_machine_parameters, drain, lockstep_qos, stop_on_signals, wants_help
+from mecant_config.timing import NS, Patience, grids, stamp_ns, to_ns, to_s
 from mecant_msgs.msg import LegSensors, ValveCommand
 from mecant_msgs.srv import ResetSim, SimEvent
 
@@ -70,7 +70,7 @@ class SimulatorNode(Node):
         gui = self.declare_parameter('gui', False, desc('show the PyBullet window')).value
         self.lockstep = self.declare_parameter('lockstep', False, desc(
             'deterministic lockstep: each valve command acts from its stamp plus the valve hop\'s delay on, '
-            'and physics waits for it (mecant_leg_ctrl.timing); faster than real time')).value
+            'and physics waits for it (mecant_config.timing); faster than real time')).value
         self.operator = self.declare_parameter('lockstep_operator', False, desc(
             'lockstep: also wait, at every sensor sample, for the scripted operator\'s /joy of that instant '
             '(the run driver)')).value

@@ -28,7 +28,7 @@ import numpy as np
 import pybullet
 from pybullet_utils import bullet_client
 
-from mecant_leg_ctrl import kinematics as K
+from mecant_config import kinematics as K
 
 from .hydraulics import ActuatorParams, HydraulicModel, quantize
 from .scenario import Scenario, load_scenario

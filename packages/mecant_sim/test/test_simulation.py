@@ -2,9 +2,7 @@
 import numpy as np
 import pytest
 
-from mecant_leg_ctrl import params
-from mecant_leg_ctrl.leg import Command, MODE_POSITION
-from mecant_sim.offline import OfflineLegs, support_command
+from mecant_config import params
 from mecant_sim.simulation import Simulation
 
 P = params.load()
@@ -52,56 +50,6 @@ def test_a_constant_valve_voltage_drives_the_pressures_and_the_foot_force(make):
     assert s.pa[1] > 0.7 * s.ps and s.pb[1] < 0.3 * s.ps  # a fills towards supply, b drains (Eq. 65-66)
     hydraulic = s.pa[1] * sim.hydraulics.params.area_a[1] - s.pb[1] * sim.hydraulics.params.area_b[1]
     assert hydraulic == pytest.approx(abs(P['leg.k_v']) * forces[-1], rel=0.15)   # statics through K_v
-
-
-def test_a_foot_pressed_into_soil_sinks_and_keeps_its_sinkage_when_lifted(make):
-    sim = make('soft_soil')
-    legs = OfflineLegs(sim)
-    support = support_command(P)
-    legs.run(1.5, support)
-    loaded = sim.truth().sinkage[0]
-    assert loaded == pytest.approx(0.15, abs=0.05)          # the bog: ~150 mm under its share
-    assert 0.01 < sim.truth().sinkage[2] < 0.08             # moss: tens of mm
-    lift = sim.truth().foot_position[0] - sim.truth().position
-    lift[2] += 0.2
-
-    def command(t, leg):
-        return Command(t, 1, MODE_POSITION, position=lift) if leg == 1 else support(t, leg)
-    legs.run(0.4, command)
-    tr = sim.truth()
-    assert tr.foot_force[0, 2] == 0.0 and tr.foot_position[0, 2] > -loaded + 0.05                       # unloaded
-    assert tr.sinkage[0] > 0.8 * loaded                     # the footprint stays
-
-
-def test_releasing_the_support_makes_that_foot_drop_and_reload(make):
-    sim = make('forklift')
-    legs = OfflineLegs(sim)
-    support = support_command(P)
-    legs.run(1.0, support)
-    before = sim.truth().foot_position[1, 2]
-    assert before == pytest.approx(0.15, abs=0.01)
-    assert sim.release_support(2) == 'fork'
-    legs.run(0.5, support)
-    tr = sim.truth()
-    assert tr.foot_position[1, 2] < before - 0.1            # dropped towards the floor
-    legs.run(1.0, support)
-    assert sim.truth().foot_force[1, 2] > 0.5 * SHARE        # force control found the ground again
-    with pytest.raises(ValueError, match='leg_id'):
-        sim.release_support(2)
-
-
-def trajectory(sim, seconds=5.0):
-    legs = OfflineLegs(sim)
-    out = []
-    legs.run(seconds, support_command(P), lambda t: out.append(sim.truth().position.copy()))
-    return np.array(out)
-
-
-def test_same_seed_gives_the_same_truth_trajectory_side_by_side(make):
-    a, b, c = make('soft_soil', 3), make('soft_soil', 3), make('soft_soil', 4)
-    ta, tb = trajectory(a), trajectory(b)
-    assert np.array_equal(ta, tb)
-    assert not np.array_equal(ta, trajectory(c))            # another seed: other sensor noise
 
 
 def test_push_event_moves_the_body_and_bad_events_are_refused(make):

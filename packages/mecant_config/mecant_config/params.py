@@ -3,7 +3,7 @@
 The values live in ``config/mecant1.yaml`` (a ROS 2 parameters file); this
 module says what each one means, its type, its allowed range and whether it
 may change at run time. Nodes declare their parameters from :data:`SCHEMA`
-(see :mod:`mecant_leg_ctrl.ros_params`); tests and scripts call :func:`load`.
+(see :mod:`mecant_config.ros_params`); tests and scripts call :func:`load`.
 No rclpy here.
 """
 from __future__ import annotations
@@ -255,7 +255,7 @@ def default_path() -> pathlib.Path:
         return here
     try:  # an installed (non-editable) package keeps it in share/
         from ament_index_python.packages import get_package_share_directory
-        return pathlib.Path(get_package_share_directory('mecant_leg_ctrl')) / 'config' / 'mecant1.yaml'
+        return pathlib.Path(get_package_share_directory('mecant_config')) / 'config' / 'mecant1.yaml'
     except Exception:  # pragma: no cover - nothing else to try
         return here
 

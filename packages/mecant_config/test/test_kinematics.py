@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from mecant_leg_ctrl import kinematics as K
+from mecant_config import kinematics as K
 
 
 def random_joints(rng, n=200):

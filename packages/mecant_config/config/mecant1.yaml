@@ -1,7 +1,7 @@
 # MECANT I — the one source of truth for the machine's parameters.
 # Loaded as ROS 2 parameters by every node (`--ros-args --params-file`, or
-# parameter_overrides in-process) and by `mecant_leg_ctrl.params.load()` for
-# tests and scripts. Ranges and descriptions: mecant_leg_ctrl/params.py.
+# parameter_overrides in-process) and by `mecant_config.params.load()` for
+# tests and scripts. Ranges and descriptions: mecant_config/params.py.
 # Sources: thesis section / table / figure, or "est." with the reasoning.
 /**:
   ros__parameters:
@@ -234,7 +234,7 @@
       min_normal_force: 200.0      # [N] unilateral support minimum
       stability_min_margin: 0.10   # [m] below this margin the gait should change the support set
     transport:
-      # Lockstep transport (mecant_leg_ctrl.timing): what each hop of the graph adds between the instant
+      # Lockstep transport (mecant_config.timing): what each hop of the graph adds between the instant
       # a message answers (its stamp) and the instant its receiver may use it, applied identically in one
       # process, with one process per node and offline. Jitter is uniform in [0, jitter), drawn from
       # transport.seed, the message's source and stamp.

@@ -1,6 +1,6 @@
 """Declare the machine parameters on a node, with descriptors and ranges.
 
-The only place that turns :data:`mecant_leg_ctrl.params.SCHEMA` into ROS 2
+The only place that turns :data:`mecant_config.params.SCHEMA` into ROS 2
 parameter declarations, so every node exposes the same names, descriptions
 and ranges. Values come from the YAML file (``--params-file`` or
 ``parameter_overrides``); when a node is started without them, the file's
@@ -11,9 +11,9 @@ from __future__ import annotations
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType
 from rclpy.node import Node
 
-from mecant_leg_ctrl import params as P
+from mecant_config import params as P
 
-#: The parameters of the lockstep's grids (:func:`mecant_leg_ctrl.timing.grids`), declared by every node.
+#: The parameters of the lockstep's grids (:func:`mecant_config.timing.grids`), declared by every node.
 LOCKSTEP_GRIDS = ('sim.sensor_period', 'leg_control.servo_period', 'body_control.period')
 
 _TYPES = {float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
@@ -39,7 +39,7 @@ def descriptor(name: str, spec: P.Spec) -> ParameterDescriptor:
 def declare_machine_parameters(node: Node, prefixes: tuple[str, ...]) -> dict:
     """Declare every schema parameter under ``prefixes``; return the validated values.
 
-    Raises :class:`mecant_leg_ctrl.params.ParameterError` naming the first bad
+    Raises :class:`mecant_config.params.ParameterError` naming the first bad
     key, so a node with a bad configuration refuses to start.
     """
     defaults = P.load()

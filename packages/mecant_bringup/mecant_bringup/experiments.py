@@ -13,8 +13,8 @@ import numpy as np
 
 from mecant_leg_ctrl.force_control import estimate_force, make_controller, make_feedforward, performance_index
 
-from .bench import ActuatorBench, Load, ground_load, lifted_body_load
-from .hydraulics import ActuatorParams, chamber_rates
+from mecant_sim.bench import ActuatorBench, Load, ground_load, lifted_body_load
+from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'FIG67_SEQUENCE']
