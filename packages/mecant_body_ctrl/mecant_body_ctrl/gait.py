@@ -265,7 +265,7 @@ class Gait:
         supporting feet touched down. On soft soil they have sunk since, the surface has not: aimed
         at their present depth a foot would meet the surface while still moving."""
         if not support:
-            return -0.61
+            return float(np.mean(self.centres[:, 2]))      # the nominal feet's height
         return float(np.mean([max(feet[i][2], self._touched.get(i, -math.inf)) for i in support]))
 
     def _land(self, t: float, contact: dict[int, bool], feet: dict[int, np.ndarray]) -> None:

@@ -14,12 +14,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from rosbags.rosbag2 import Reader
 
+from mecant_config import params
+
 from .bagtypes import typestore
 
 __all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'plot']
 
-ATTITUDE_DEAD_ZONE = math.radians(0.5)   # body_control.rules_attitude_* dead zone (0.0087 rad)
-ALTITUDE_DEAD_ZONE = 0.015               # body_control.rules_altitude_* dead zone [m]
+_P = params.load()
+ATTITUDE_DEAD_ZONE = _P['body_control.rules_attitude_6'][0]   # the rules' dead zones [rad, m] (4.1.3)
+ALTITUDE_DEAD_ZONE = _P['body_control.rules_altitude_6'][0]
+NOMINAL_ALTITUDE = _P['machine.nominal_altitude']             # [m] stand_up's target
 STEP_WINDOW = 2.5                        # [s] after an altitude step that belongs to it
 
 
@@ -228,8 +232,9 @@ def soft_soil(s: Series, settle: float) -> dict:
 def stand_up(s: Series, settle: float) -> dict:
     final = float(np.mean(s.altitude[s.t > s.t[-1] - 1.0]))
     att = math.degrees(max(abs(s.roll[-1]), abs(s.pitch[-1])))
-    return {'stand_altitude': _row(abs(final - 0.61), 0.03, abs(final - 0.61) <= 0.03,
-                                   f'final altitude {final:.3f} m (0.61 wanted)'),
+    miss = abs(final - NOMINAL_ALTITUDE)
+    return {'stand_altitude': _row(miss, 0.03, miss <= 0.03,
+                                   f'final altitude {final:.3f} m ({NOMINAL_ALTITUDE:.2f} wanted)'),
             'stand_level': _row(att, 2.0, att <= 2.0, f'final |roll|, |pitch| {att:.1f} deg')}
 
 
@@ -329,7 +334,7 @@ def walk_figures(s: Series, settle: float, belly_altitude: float = 0.40) -> dict
     out = {'rms_roll': math.degrees(float(np.sqrt(np.mean(s.roll[w] ** 2)))),
            'rms_pitch': math.degrees(float(np.sqrt(np.mean(s.pitch[w] ** 2)))),
            'max_attitude': math.degrees(float(max(np.max(np.abs(s.roll[w])), np.max(np.abs(s.pitch[w])))))}
-    ref = np.interp(t, s.body_t, s.altitude_ref) if len(s.body_t) else np.full(len(t), 0.61)
+    ref = np.interp(t, s.body_t, s.altitude_ref) if len(s.body_t) else np.full(len(t), NOMINAL_ALTITUDE)
     out['altitude_error'] = float(np.sqrt(np.mean((s.altitude[w] - ref) ** 2)))
     low = s.altitude[w] < belly_altitude + BELLY_CLEARANCE
     out['belly_contacts'] = float(np.sum(low[1:] & ~low[:-1]) + (1 if len(low) and low[0] else 0))

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .params import load
+
 __all__ = ['LegGeometry', 'forward', 'inverse', 'jacobian', 'actuator_forces', 'foot_force',
            'DEFAULT_GEOMETRY']
 
@@ -21,12 +23,12 @@ __all__ = ['LegGeometry', 'forward', 'inverse', 'jacobian', 'actuator_forces', '
 class LegGeometry:
     """Constants of App. A and the actuator strokes."""
 
-    k_r: float = 5.0
-    k_v: float = -4.0
-    r0: float = 0.0
-    h0: float = -0.25
-    s_r_range: tuple[float, float] = (0.02, 0.30)
-    s_v_range: tuple[float, float] = (0.0, 0.25)
+    k_r: float
+    k_v: float
+    r0: float
+    h0: float
+    s_r_range: tuple[float, float]
+    s_v_range: tuple[float, float]
 
     @classmethod
     def from_params(cls, p: dict) -> 'LegGeometry':
@@ -34,7 +36,7 @@ class LegGeometry:
                    tuple(p['leg.s_r_range']), tuple(p['leg.s_v_range']))
 
 
-DEFAULT_GEOMETRY = LegGeometry()
+DEFAULT_GEOMETRY = LegGeometry.from_params(load())   # MECANT I's legs, from mecant1.yaml
 
 
 def forward(joints, geo: LegGeometry = DEFAULT_GEOMETRY) -> np.ndarray:

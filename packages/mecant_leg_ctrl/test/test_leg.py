@@ -52,7 +52,7 @@ def test_state_reports_foot_in_the_body_frame(leg):
     # the structure gives under the 2 kN on the vertical piston (k_leg, Fig. 38): the foot is lower
     assert st.foot_position == pytest.approx(leg.hip + K.forward(q - st.actuator_force / leg.k_leg))
     unloaded = leg.hip + K.forward(q)
-    assert st.foot_position[2] - unloaded[2] == pytest.approx(abs(K.LegGeometry().k_v) * 2000.0 / leg.k_leg[1],
+    assert st.foot_position[2] - unloaded[2] == pytest.approx(abs(K.DEFAULT_GEOMETRY.k_v) * 2000.0 / leg.k_leg[1],
                                                               rel=0.05)
 
 

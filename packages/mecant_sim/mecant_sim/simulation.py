@@ -36,7 +36,6 @@ from .terrain import FootContact
 
 __all__ = ['Simulation', 'LegSample', 'ImuSample', 'Truth', 'quaternion_from_roll_pitch']
 
-GRAVITY = 9.81
 LINK_MASS_SHARE = (0.5, 0.33, 0.17)   # leg mass on the yaw, radial and vertical links. est.
 
 
@@ -123,7 +122,7 @@ class Simulation:
     def _build(self):
         bc, p, s = self.bc, self.p, self.scenario
         bc.resetSimulation()
-        bc.setGravity(0, 0, -GRAVITY)
+        bc.setGravity(0, 0, -self.p['machine.gravity'])
         bc.setTimeStep(self.dt)
         bc.setPhysicsEngineParameter(numSolverIterations=20, deterministicOverlappingPairs=1)
         self._build_ground()
@@ -207,7 +206,7 @@ class Simulation:
         bc, s = self.bc, self.scenario
         rot = _rot(bc.getBasePositionAndOrientation(self.body)[1])
         origin = np.array([*s.position, altitude])
-        share = (self.p['machine.mass'] * GRAVITY) / 6.0
+        share = (self.p['machine.mass'] * self.p['machine.gravity']) / 6.0
         x_load, force = np.zeros(18), np.zeros(18)
         for i in range(6):
             world = origin + rot @ self.nominal[i]
@@ -388,7 +387,7 @@ class Simulation:
         last = getattr(self, '_last_lin', lin)
         acc = (lin - last) / period
         self._last_lin = lin
-        f_body = rot.T @ (acc + [0.0, 0.0, GRAVITY])
+        f_body = rot.T @ (acc + [0.0, 0.0, self.p['machine.gravity']])
         roll = math.atan2(f_body[1], f_body[2])
         pitch = math.atan2(-f_body[0], math.hypot(f_body[1], f_body[2]))
         tau = self.p['sim.inclinometer_time_constant']
