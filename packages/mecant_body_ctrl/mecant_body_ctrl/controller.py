@@ -33,7 +33,7 @@ from .posture import Posture
 from .schemes import FootPlaces, leg_commands
 from .support import Support, fresh
 from .walking import Walking
-from .errors import InfeasibleDistribution
+from .errors import InfeasibleDistribution, RejectedInput
 
 __all__ = ['LegInput', 'Operator', 'BodyOutput', 'Cycle', 'BodyController', 'MODES', 'METHODS']
 
@@ -130,7 +130,7 @@ class BodyController:
     # --- configuration ------------------------------------------------------
     def set_mode(self, mode: str) -> None:
         if mode not in MODES:
-            raise ValueError(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
+            raise RejectedInput(f'unknown mode {mode!r}; expected one of {", ".join(MODES)}')
         if self.mode == 'walk' and mode != 'walk':      # legs in the air come down and support
             self.walking.reset()
             self.support.lifted = {}
@@ -138,21 +138,21 @@ class BodyController:
 
     def set_gait(self, kind: str) -> None:
         if kind not in G.KINDS:
-            raise ValueError(f'unknown gait {kind!r}; expected one of {", ".join(G.KINDS)}')
+            raise RejectedInput(f'unknown gait {kind!r}; expected one of {", ".join(G.KINDS)}')
         self.walking.set_gait(kind)
 
     def set_method(self, method: str, plane: str | None = None) -> None:
         if method not in METHODS:
-            raise ValueError(f'unknown distribution method {method!r}; expected one of {", ".join(METHODS)}')
+            raise RejectedInput(f'unknown distribution method {method!r}; expected one of {", ".join(METHODS)}')
         if plane is not None and plane not in D.PLANES:
-            raise ValueError(f'unknown plane {plane!r}; expected one of {", ".join(D.PLANES)}')
+            raise RejectedInput(f'unknown plane {plane!r}; expected one of {", ".join(D.PLANES)}')
         self.method = method
         self.plane = plane or self.plane
 
     def set_altitude(self, altitude: float) -> None:
         lo, hi = self.p['body_control.altitude_range']
         if not np.isfinite(altitude) or not lo <= altitude <= hi:
-            raise ValueError(f'altitude reference {altitude} outside [{lo}, {hi}] m')
+            raise RejectedInput(f'altitude reference {altitude} outside [{lo}, {hi}] m')
         self.altitude_ref = float(altitude)
 
     def lift_legs(self, legs, feet: dict[int, np.ndarray] | None = None) -> str:
@@ -168,18 +168,18 @@ class BodyController:
         asked = [int(i) for i in legs]
         twice = sorted({i for i in asked if asked.count(i) > 1})
         if twice:
-            raise ValueError(f'leg {twice[0]} named twice in {asked}')
+            raise RejectedInput(f'leg {twice[0]} named twice in {asked}')
         legs = sorted(asked)
         bad = [i for i in legs if i not in range(1, 7)]
         if bad:
-            raise ValueError(f'unknown leg id {bad[0]}; legs are 1..6')
+            raise RejectedInput(f'unknown leg id {bad[0]}; legs are 1..6')
         stay = [i for i in range(1, 7) if i not in legs]
         if len(stay) < 3:
-            raise ValueError(f'lifting {legs} leaves {len(stay)} legs to support; at least 3 are needed')
+            raise RejectedInput(f'lifting {legs} leaves {len(stay)} legs to support; at least 3 are needed')
         if feet is not None and all(i in feet for i in stay):
             margin = FZ.stability_margin(np.array([feet[i] for i in stay]), self.cg[:2])
             if margin < self.p['distribution.stability_min_margin']:
-                raise ValueError(f'legs {stay} would support with a stability margin of {margin:.2f} m '
+                raise RejectedInput(f'legs {stay} would support with a stability margin of {margin:.2f} m '
                                  f'(below {self.p["distribution.stability_min_margin"]:.2f} m)')
         self.support.lifted = {i: self.support.lifted.get(i) for i in legs}
         return f'legs {legs} in the air, {stay} supporting' if legs else 'all legs supporting'
@@ -227,7 +227,7 @@ class BodyController:
 
         A leg the cycle does not command (not supporting, swinging or searching) is told to
         hold where it is (``MODE_IDLE``). Without a fresh attitude (``attitude`` None), without
-        any leg state, or with an input :meth:`step` refuses (ValueError), every leg holds.
+        any leg state, or with an input :meth:`step` refuses (:class:`RejectedInput`), every leg holds.
         """
         idle = (MODE_IDLE, np.zeros(3), np.zeros(3))
         hold = {i: idle for i in range(1, 7)}
@@ -237,7 +237,7 @@ class BodyController:
             return Cycle(hold, problem='no leg state yet: legs hold')
         try:
             out = self.step(t, legs, attitude[0], attitude[1], attitude[2], op)
-        except ValueError as exc:
+        except RejectedInput as exc:
             return Cycle(hold, problem=f'input refused: {exc}; legs hold')
         commands = leg_commands(out, self.leg_mode, self.p['body_control.ground_search_force'])
         return Cycle({i: commands.get(i, idle) for i in range(1, 7)}, out)
@@ -282,7 +282,7 @@ class BodyController:
         base = R.gravity_wrench(R.gravity_direction(0.0, 0.0), self.mass, self.g, self.cg)
         try:      # the QP: can these feet carry the weight, with a reserve, without pulling (4.3.2)?
             self._qp_distribute(feet, (1.0 + self.p['gait.load_reserve']) * base, joints)
-        except (InfeasibleDistribution, ValueError):
+        except InfeasibleDistribution:
             return False
         return True
 
@@ -290,10 +290,10 @@ class BodyController:
         t0 = time.perf_counter()
         for name, v in (('roll', roll), ('pitch', pitch)):
             if not np.isfinite(v) or abs(v) > 0.8:
-                raise ValueError(f'{name} {v} rad is not a plausible attitude')
+                raise RejectedInput(f'{name} {v} rad is not a plausible attitude')
         gyro = np.asarray(gyro, float)
         if gyro.shape != (3,) or not np.all(np.isfinite(gyro)):
-            raise ValueError('gyro rates must be three finite numbers')
+            raise RejectedInput('gyro rates must be three finite numbers')
         dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
         self._last_t = t
         support = self.support.select(t, legs)
@@ -343,7 +343,7 @@ class BodyController:
         def distribute(f, w, j=joints, h=thrust):
             try:
                 return self._distribute(f, w, j, h)
-            except (InfeasibleDistribution, ValueError) as exc:   # ValueError: e.g. collinear feet
+            except InfeasibleDistribution as exc:    # DegenerateSupport too: e.g. collinear feet
                 failed.append(str(exc))
                 return None
 
@@ -365,7 +365,7 @@ class BodyController:
                 try:
                     out = self._qp_distribute(f, w, j)
                     qp_used.append(True)
-                except (InfeasibleDistribution, ValueError) as exc:
+                except InfeasibleDistribution as exc:
                     failed.append(str(exc))
             return out
 

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .errors import InfeasibleDistribution
+from .errors import DegenerateSupport, InfeasibleDistribution
 
 __all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant', 'plane_rotation',
            'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs', 'vertical_with_thrust']
@@ -37,7 +37,7 @@ def check_inputs(feet, wrench, area: bool = True) -> tuple[np.ndarray, np.ndarra
         raise ValueError(f'feet must have shape (N, 3), got {feet.shape}')
     n = feet.shape[0]
     if not 3 <= n <= 6:
-        raise ValueError(f'need 3 to 6 supporting feet, got {n}')
+        raise DegenerateSupport(f'need 3 to 6 supporting feet, got {n}')
     if wrench.shape != (6,):
         raise ValueError(f'wrench must have shape (6,), got {wrench.shape}')
     if not math.isfinite(float(feet.sum())):
@@ -54,7 +54,7 @@ def _check_area(n, sums) -> None:
     sx, sy, s2x, s2y, sxy = sums
     cxx, cyy, cxy = s2x - sx * sx / n, s2y - sy * sy / n, sxy - sx * sy / n
     if cxx + cyy < 1e-12 or cxx * cyy - cxy * cxy < 1e-6 * (cxx + cyy) ** 2:
-        raise ValueError('feet are collinear (or coincide) in the XY plane: the support has no area')
+        raise DegenerateSupport('feet are collinear (or coincide) in the XY plane: the support has no area')
 
 
 def equilibrium_matrix(feet: np.ndarray) -> np.ndarray:
@@ -188,7 +188,7 @@ def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndar
         rot = plane_rotation(normal)
     elif plane == 'force_normal':
         if wrench[2] <= 0:
-            raise ValueError('plane="force_normal" needs an upward force reference (Fz > 0)')
+            raise InfeasibleDistribution('plane="force_normal" needs an upward force reference (Fz > 0)')
         rot = plane_rotation(wrench[:3])
     else:
         raise ValueError(f'unknown plane {plane!r}; expected one of {", ".join(PLANES)}')

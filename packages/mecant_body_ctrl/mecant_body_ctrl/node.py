@@ -159,17 +159,17 @@ class BodyControllerNode(Node):
     # --- services ------------------------------------------------------------
     @staticmethod
     def _answer(res, action):
-        """Run ``action()`` (which returns the success message); a ValueError is the refusal."""
+        """Run ``action()`` (which returns the success message); a RejectedInput is the refusal."""
         try:
             res.success, res.message = True, action()
-        except ValueError as exc:
+        except RejectedInput as exc:
             res.success, res.message = False, str(exc)
         return res
 
     @staticmethod
     def _name(names, index, what):
         if index >= len(names):
-            raise ValueError(f'unknown {what} #{index}; expected 0..{len(names) - 1} ({", ".join(names)})')
+            raise RejectedInput(f'unknown {what} #{index}; expected 0..{len(names) - 1} ({", ".join(names)})')
         return names[index]
 
     def _srv_mode(self, req, res):

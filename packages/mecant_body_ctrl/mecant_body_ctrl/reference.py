@@ -13,6 +13,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .errors import RejectedInput
+
 __all__ = ['gravity_wrench', 'OperatorReference', 'friction_force', 'path_to_body', 'UtilityForce',
            'HybridMedianFilter', 'RuleParams', 'RuleController', 'IDLE', 'ACCELERATING', 'BRAKING',
            'gravity_direction']
@@ -101,7 +103,7 @@ class UtilityForce:
     def update(self, u_x: float, u_y: float, deadman: bool, roll: float, pitch: float, dt: float) -> np.ndarray:
         for name, u in (('u_x', u_x), ('u_y', u_y)):
             if not np.isfinite(u) or abs(u) > 1.0 + 1e-9:
-                raise ValueError(f'utility stick {name}={u} outside [-1, 1]')
+                raise RejectedInput(f'utility stick {name}={u} outside [-1, 1]')
         if deadman:
             self._gain = 1.0
             f_path = np.array([self.f_pmax * u_x, self.f_pmax * u_y, self.f_c])

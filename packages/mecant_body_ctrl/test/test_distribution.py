@@ -5,7 +5,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from mecant_body_ctrl import distribution as D
-from mecant_body_ctrl.errors import InfeasibleDistribution
+from mecant_body_ctrl.errors import DegenerateSupport, InfeasibleDistribution
 
 LIST1_FEET = np.array([[0.715, 1.2115, -0.61], [0.0, -1.2115, -0.61], [-0.715, 1.2115, -0.61]])
 LIST1_WRENCH = np.array([-1800.0, 0.0, 12000.0, 0.0, 0.0, 0.0])
@@ -145,22 +145,23 @@ def test_qp_stays_in_the_friction_pyramid_where_pinv_does_not():
     assert_allclose(D.resultant(FRONT_HEAVY, g), wrench, atol=1.0)
 
 
-@pytest.mark.parametrize('feet,wrench,match', [
-    (LIST1_FEET[:2], LIST1_WRENCH, '3 to 6 supporting feet'),
-    (LIST1_FEET[:, :2], LIST1_WRENCH, r'shape \(N, 3\)'),
-    (LIST1_FEET, LIST1_WRENCH[:5], r'wrench must have shape \(6,\)'),
-    (np.array([[0, 0, -0.6], [1, 0, -0.6], [2, 0, -0.6]]), LIST1_WRENCH, 'collinear'),
-    (np.where(np.eye(3, dtype=bool), np.nan, LIST1_FEET), LIST1_WRENCH, 'feet contain NaN'),
-    (LIST1_FEET, np.r_[LIST1_WRENCH[:5], np.inf], 'wrench contains NaN or inf'),
+@pytest.mark.parametrize('feet,wrench,error,match', [
+    (LIST1_FEET[:2], LIST1_WRENCH, DegenerateSupport, '3 to 6 supporting feet'),
+    (np.array([[0, 0, -0.6], [1, 0, -0.6], [2, 0, -0.6]]), LIST1_WRENCH, DegenerateSupport, 'collinear'),
+    (LIST1_FEET[:, :2], LIST1_WRENCH, ValueError, r'shape \(N, 3\)'),              # a caller's bug: not a fault
+    (LIST1_FEET, LIST1_WRENCH[:5], ValueError, r'wrench must have shape \(6,\)'),
+    (np.where(np.eye(3, dtype=bool), np.nan, LIST1_FEET), LIST1_WRENCH, ValueError, 'feet contain NaN'),
+    (LIST1_FEET, np.r_[LIST1_WRENCH[:5], np.inf], ValueError, 'wrench contains NaN or inf'),
 ])
-def test_bad_geometry_is_named(feet, wrench, match):
+def test_bad_geometry_is_named(feet, wrench, error, match):
     for fn in (D.pseudoinverse, D.two_phase, D.qp):
-        with pytest.raises(ValueError, match=match):
+        with pytest.raises(error, match=match) as got:
             fn(feet, wrench)
+        assert (got.type is ValueError) == (error is ValueError)   # a degenerate support is not a ValueError
 
 
 def test_unknown_plane_and_downward_force_normal():
     with pytest.raises(ValueError, match="unknown plane 'side'"):
         D.two_phase(LIST1_FEET, LIST1_WRENCH, plane='side')
-    with pytest.raises(ValueError, match='upward force reference'):
+    with pytest.raises(InfeasibleDistribution, match='upward force reference'):
         D.two_phase(LIST1_FEET, -LIST1_WRENCH, plane='force_normal')

@@ -15,8 +15,12 @@ import numpy as np
 
 from .params import load
 
-__all__ = ['LegGeometry', 'forward', 'inverse', 'jacobian', 'actuator_forces', 'foot_force',
+__all__ = ['LegGeometry', 'Unreachable', 'forward', 'inverse', 'jacobian', 'actuator_forces', 'foot_force',
            'DEFAULT_GEOMETRY']
+
+
+class Unreachable(ValueError):
+    """A foot position outside the leg's strokes (or not finite); the message names the limit."""
 
 
 @dataclass(frozen=True)
@@ -49,12 +53,12 @@ def forward(joints, geo: LegGeometry = DEFAULT_GEOMETRY) -> np.ndarray:
 def inverse(foot, geo: LegGeometry = DEFAULT_GEOMETRY, check: bool = True) -> np.ndarray:
     """Joints from a foot position (Eq. 4-6, with the four-sector rule for s_r).
 
-    Eq. 5 is used as s_v = (p_z - H_0) / K_v. Raises ``ValueError`` naming the
+    Eq. 5 is used as s_v = (p_z - H_0) / K_v. Raises :class:`Unreachable` naming the
     limit when the target is outside the strokes (``check=True``).
     """
     px, py, pz = np.asarray(foot, float)
     if not np.all(np.isfinite([px, py, pz])):
-        raise ValueError(f'foot position {foot} is not finite')
+        raise Unreachable(f'foot position {foot} is not finite')
     alpha = float(np.arctan2(py, px))
     if abs(np.cos(alpha)) >= np.sqrt(2) / 2:
         s_r = (px / np.cos(alpha) - geo.r0) / geo.k_r
@@ -64,7 +68,7 @@ def inverse(foot, geo: LegGeometry = DEFAULT_GEOMETRY, check: bool = True) -> np
     if check:
         for name, value, (lo, hi) in (('s_r', s_r, geo.s_r_range), ('s_v', s_v, geo.s_v_range)):
             if not lo - 1e-9 <= value <= hi + 1e-9:
-                raise ValueError(f'foot {np.round(foot, 3).tolist()} unreachable: {name} = {value:.3f} m '
+                raise Unreachable(f'foot {np.round(foot, 3).tolist()} unreachable: {name} = {value:.3f} m '
                                  f'outside its stroke [{lo:g}, {hi:g}] m')
     return np.array([s_r, s_v, alpha])
 

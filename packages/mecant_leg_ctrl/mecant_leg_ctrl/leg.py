@@ -294,7 +294,7 @@ class LegController:
         if command.mode in POSITION_MODES:
             try:
                 goal = K.inverse(command.position - self.hip, self.geo)
-            except ValueError as exc:
+            except K.Unreachable as exc:
                 status.fault, status.reason = FAULT_UNREACHABLE, str(exc)
                 self._enter(MODE_IDLE, joints)
                 return self._out(self._hold(joints, est), status)
