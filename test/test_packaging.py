@@ -39,3 +39,12 @@ def test_reading_a_bag_needs_no_rclpy():
     import subprocess
     code = 'import sys, mecant_bringup.analysis; sys.exit("rclpy" in sys.modules)'
     assert subprocess.run([sys.executable, '-c', code]).returncode == 0, 'mecant_bringup.analysis imports rclpy'
+
+
+@pytest.mark.parametrize('package', PYTHON)
+def test_every_exported_name_exists(package):
+    import importlib
+    for path in sorted((PACKAGES / package / package).glob('*.py')):
+        module = importlib.import_module(f'{package}.{path.stem}') if path.stem != '__init__' else None
+        for name in getattr(module, '__all__', []):
+            assert hasattr(module, name), f'{package}.{path.stem}.__all__ names {name!r}, which it lacks'

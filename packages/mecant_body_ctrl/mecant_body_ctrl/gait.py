@@ -31,7 +31,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'smooth', 'KINDS', 'NEIGHBOURS', 'GROUPS']
+__all__ = ['GaitParams', 'Gait', 'Swing', 'duty_time', 'foot_velocity', 'smooth', 'KINDS', 'NEIGHBOURS', 'GROUPS']
 
 KINDS = ('free', 'tripod', 'tetrapod', 'wave')
 #: Step groups of the periodic gaits, in order.

@@ -18,7 +18,7 @@ from mecant_config import params
 
 from .bagtypes import typestore
 
-__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'plot']
+__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'walk_figures', 'plot']
 
 _P = params.load()
 ATTITUDE_DEAD_ZONE = _P['body_control.rules_attitude_6'][0]   # the rules' dead zones [rad, m] (4.1.3)

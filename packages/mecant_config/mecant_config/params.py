@@ -16,7 +16,7 @@ from typing import Any, Mapping
 
 import yaml
 
-__all__ = ['Spec', 'SCHEMA', 'ParameterError', 'default_path', 'load', 'validate', 'flatten', 'check_value']
+__all__ = ['Spec', 'SCHEMA', 'ParameterError', 'default_path', 'load', 'validate', 'flatten', 'check_value', 'parse_overrides']
 
 
 class ParameterError(ValueError):
