@@ -245,8 +245,9 @@ class BodyController:
     def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
         """One body-force cycle at time ``t`` [s]."""
         if self.mode == 'walk':
-            self.walking.plan(t, fresh(self.p, t, legs), op, self.support, self._held, self.altitude_ref,
-                              self.can_lift, (self._velocity, float(self._rate[2])))
+            self.walking.plan(t, fresh(self.p, t, legs), op, support=self.support, held=self._held,
+                              altitude_ref=self.altitude_ref, can_lift=self.can_lift,
+                              body_motion=(self._velocity, float(self._rate[2])))
         elif self.mode == 'motion':
             self.walking.reach(fresh(self.p, t, legs), op)
         self.support.unloading = {i: s for i, s in self.support.unloading.items() if i in self.support.lifted}
@@ -300,8 +301,9 @@ class BodyController:
         msgs: list[str] = []
         f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
         self.estimator.odometry({i: legs[i].foot for i in support}, dt)   # for the velocity feedback
-        self.places.update(legs, support, dt, f_roll, f_pitch, self.leg_mode, self.support.force_held(),
-                           (self._velocity, float(self._rate[2])) if self.mode in ('motion', 'walk') else None)
+        self.places.update(legs, support, dt, roll=f_roll, pitch=f_pitch, leg_mode=self.leg_mode,
+                           force_held=self.support.force_held(),
+                           body_motion=(self._velocity, float(self._rate[2])) if self.mode in ('motion', 'walk') else None)
         roll, pitch = f_roll, f_pitch
         if len(support) < 3:
             return self._hold(t0, support, f_roll, f_pitch, [f'only {len(support)} supporting legs: holding'])
@@ -327,7 +329,8 @@ class BodyController:
         # When the support cannot carry everything (4.3 feasibility) the operator's share is
         # scaled down first, then these corrections, instead of the cycle giving up.
         up = -u_g
-        corr = self.posture.correction(t, dt, support, alt, self.altitude_ref, f_roll, f_pitch, gyro, up)
+        corr = self.posture.correction(t, dt, support, altitude=alt, altitude_ref=self.altitude_ref, roll=f_roll,
+                                       pitch=f_pitch, gyro=gyro, up=up)
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed

@@ -201,7 +201,7 @@ class Gait:
         c[2] = ground_z + HOVER
         return c
 
-    def update(self, t: float, feet: dict[int, np.ndarray], contact: dict[int, bool], velocity, yaw_rate: float,
+    def update(self, t: float, feet: dict[int, np.ndarray], contact: dict[int, bool], *, velocity, yaw_rate: float,
                moving: bool, can_lift: Callable[[list[int]], bool], unload_time: float = 0.0,
                carrying=None, body_motion=None) -> dict[int, np.ndarray]:
         """Legs in the air now and their foot targets (body frame).

@@ -47,7 +47,7 @@ class Posture:
         self._n_rules = key
         return self._rules[key]
 
-    def correction(self, t: float, dt: float, support: list[int], altitude: float, altitude_ref: float,
+    def correction(self, t: float, dt: float, support: list[int], *, altitude: float, altitude_ref: float,
                    roll: float, pitch: float, gyro: np.ndarray, up: np.ndarray) -> np.ndarray:
         """The correction wrench (6,) of this cycle at ``t`` [s], ``dt`` after the last: the rules'
         output (stepped when a rule instant is due) plus stiffness and damping, the altitude

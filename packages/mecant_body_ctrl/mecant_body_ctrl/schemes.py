@@ -29,7 +29,7 @@ class FootPlaces:
         self._feet_z: dict[int, float] = {}
         self._thrust: dict[int, np.ndarray] = {}
 
-    def update(self, legs: dict, support: list[int], dt: float, roll: float, pitch: float, leg_mode: str,
+    def update(self, legs: dict, support: list[int], dt: float, *, roll: float, pitch: float, leg_mode: str,
                force_held: set[int], body_motion: tuple[np.ndarray, float] | None) -> None:
         """Decomposed mode (6.2): each supporting foot keeps the horizontal place where it joined.
 

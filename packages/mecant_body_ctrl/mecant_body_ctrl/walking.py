@@ -44,7 +44,7 @@ class Walking:
         self.gait.reset()
         self.targets = {}
 
-    def plan(self, t: float, fresh: dict, op, support: Support, held: bool, altitude_ref: float,
+    def plan(self, t: float, fresh: dict, op, *, support: Support, held: bool, altitude_ref: float,
              can_lift: Callable[[dict, list[int]], bool], body_motion: tuple[np.ndarray, float]) -> None:
         """Walk mode: the gait chooses the legs in the air (6.1) and their foot targets.
 
@@ -59,9 +59,9 @@ class Walking:
             self.gait.land_now(t, float(np.mean(ground)) if ground else -altitude_ref)
             moving = False
         targets = self.gait.update(t, {i: leg.foot for i, leg in fresh.items()},
-                                   {i: leg.contact for i, leg in fresh.items()}, velocity, yaw_rate,
-                                   moving, lambda lift: can_lift(fresh, lift),
-                                   self.p['body_control.support_ramp_time'], carrying=support.before,
+                                   {i: leg.contact for i, leg in fresh.items()}, velocity=velocity, yaw_rate=yaw_rate,
+                                   moving=moving, can_lift=lambda lift: can_lift(fresh, lift),
+                                   unload_time=self.p['body_control.support_ramp_time'], carrying=support.before,
                                    body_motion=body_motion)
         support.lifted = {i: None for i in targets}
         self.targets = targets

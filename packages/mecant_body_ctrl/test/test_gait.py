@@ -14,6 +14,11 @@ P = params.load()
 CENTRES = np.asarray(P['machine.nominal_feet']).reshape(6, 3)
 
 
+def walk(gait, t, feet, contact, velocity, yaw_rate, moving, can_lift, **kw):
+    """One gait update with the test's positional shorthand."""
+    return gait.update(t, feet, contact, velocity=velocity, yaw_rate=yaw_rate, moving=moving, can_lift=can_lift, **kw)
+
+
 def gait(kind='free', **kw):
     p = G.GaitParams.from_params(P)
     p.kind = kind
@@ -34,7 +39,7 @@ def test_free_gait_lifts_the_leg_closest_to_its_boundary_first():
     feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
     feet[4][0] -= 0.15                  # leg 4 has walked back nearly to its boundary
     contact = {i: True for i in feet}
-    targets = g.update(0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
+    targets = walk(g, 0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
     assert list(targets)[0] == 4
     assert not set(targets) & set(G.NEIGHBOURS[4])          # no neighbour of a swinging leg lifts
 
@@ -43,19 +48,19 @@ def test_free_gait_honours_the_support_check_and_standing_still():
     g = gait(duty_horizon=5.0)
     feet = {i: CENTRES[i - 1] - [0.15, 0, 0] for i in range(1, 7)}
     contact = {i: True for i in feet}
-    assert g.update(0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: False) == {}
-    assert g.update(0.0, feet, contact, np.zeros(3), 0.0, False, lambda legs: True) == {}
+    assert walk(g, 0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: False) == {}
+    assert walk(g, 0.0, feet, contact, np.zeros(3), 0.0, False, lambda legs: True) == {}
 
 
 def test_tripod_alternates_its_two_groups():
     g = gait('tripod')
     feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
     contact = {i: True for i in feet}
-    first = g.update(0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
+    first = walk(g, 0.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
     assert sorted(first) == [1, 4, 5]
-    assert g.update(0.5, feet, {**contact, 1: False, 4: False, 5: False}, np.array([0.1, 0, 0]), 0.0, True,
+    assert walk(g, 0.5, feet, {**contact, 1: False, 4: False, 5: False}, np.array([0.1, 0, 0]), 0.0, True,
                     lambda legs: True).keys() == first.keys()      # one group at a time
-    second = g.update(1.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
+    second = walk(g, 1.0, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)
     assert sorted(second) == [2, 3, 6]                             # group 1 landed (contact after lift-off)
 
 
@@ -178,8 +183,8 @@ def test_tetrapod_steps_in_its_three_pairs():
     contact = {i: True for i in feet}
     order = []
     for k in range(3):
-        order.append(sorted(g.update(float(k), feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)))
-        g.update(k + 0.5, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: False)   # the pair lands
+        order.append(sorted(walk(g, float(k), feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: True)))
+        walk(g, k + 0.5, feet, contact, np.array([0.1, 0, 0]), 0.0, True, lambda legs: False)   # the pair lands
     assert order == [[3, 6], [1, 4], [2, 5]]
 
 
@@ -189,15 +194,15 @@ def test_a_swing_starts_when_its_leg_no_longer_carries_from_where_the_foot_is():
     feet[4][0] -= 0.15
     contact = {i: True for i in feet}
     v = np.array([0.1, 0, 0])
-    g.update(0.0, feet, contact, v, 0.0, True, lambda legs: legs == [4], unload_time=0.3)
+    walk(g, 0.0, feet, contact, v, 0.0, True, lambda legs: legs == [4], unload_time=0.3)
     assert g.swings[4].t0 == pytest.approx(0.3)
     feet[4] = feet[4] - [0.05, 0, 0]            # the body walked on while leg 4 was still carrying
-    g.update(0.5, feet, contact, v, 0.0, True, lambda legs: False, unload_time=0.3, carrying={1, 2, 3, 4, 5, 6})
+    walk(g, 0.5, feet, contact, v, 0.0, True, lambda legs: False, unload_time=0.3, carrying={1, 2, 3, 4, 5, 6})
     assert g.swings[4].t0 == pytest.approx(0.5)                 # its unloading started over: later lift-off
     assert g.swings[4].start == pytest.approx(feet[4])          # ... from where the foot is now
     g.cancel(0.6, 4)                                            # called off: supports again, loads first
     assert 4 not in g.swings
-    assert g.update(0.7, feet, contact, v, 0.0, True, lambda legs: True, unload_time=0.3).keys().isdisjoint({4})
+    assert walk(g, 0.7, feet, contact, v, 0.0, True, lambda legs: True, unload_time=0.3).keys().isdisjoint({4})
 
 
 def test_a_foot_near_the_ground_moves_with_it():

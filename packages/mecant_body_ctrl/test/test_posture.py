@@ -12,7 +12,8 @@ SIX = [1, 2, 3, 4, 5, 6]
 
 
 def cycles(posture, n, altitude, reference, roll=0.0, pitch=0.0, gyro=(0.0, 0.0, 0.0), support=SIX, t0=0.0):
-    return [posture.correction(t0 + k * DT, DT, support, altitude, reference, roll, pitch, np.array(gyro), UP)
+    return [posture.correction(t0 + k * DT, DT, support, altitude=altitude, altitude_ref=reference, roll=roll, pitch=pitch,
+                               gyro=np.array(gyro), up=UP)
             for k in range(n)]
 
 
@@ -40,7 +41,7 @@ def test_a_new_support_set_restarts_the_altitude_rate_without_a_kick():
     post = Posture(P)
     cycles(post, 10, altitude=0.61, reference=0.61)
     four = [1, 2, 4, 5]                     # over other feet the altitude reads 10 mm more (inside the dead zone)
-    w = post.correction(10 * DT, DT, four, 0.62, 0.61, 0.0, 0.0, np.zeros(3), UP)
+    w = post.correction(10 * DT, DT, four, altitude=0.62, altitude_ref=0.61, roll=0.0, pitch=0.0, gyro=np.zeros(3), up=UP)
     spring = P['body_control.altitude_stiffness'] * P['body_control.max_speed'][2] * DT
     assert w[2] == pytest.approx(-spring, rel=1e-9)              # the spring's ramp from there; no damping kick
 

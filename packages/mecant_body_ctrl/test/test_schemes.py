@@ -19,21 +19,25 @@ def legs(shift=(0.0, 0.0, 0.0)):
             for i in SIX}
 
 
+def update(places, legs, leg_mode, body_motion=None):
+    places.update(legs, SIX, DT, roll=0.0, pitch=0.0, leg_mode=leg_mode, force_held=set(), body_motion=body_motion)
+
+
 def test_a_foot_keeps_the_place_where_it_joined_and_the_place_moves_against_the_body():
     places = FootPlaces(P)
-    places.update(legs(), SIX, DT, 0.0, 0.0, 'decomposed', set(), None)
-    places.update(legs((0.01, 0.0, -0.02)), SIX, DT, 0.0, 0.0, 'decomposed', set(), None)   # the feet drift
+    update(places, legs(), 'decomposed')
+    update(places, legs((0.01, 0.0, -0.02)), 'decomposed')   # the feet drift
     t = places.targets('decomposed', 0.61, set())
     assert t[1][:2] == pytest.approx(CENTRES[0][:2])                  # held where it joined ...
     assert t[1][2] == pytest.approx(CENTRES[0][2] - 0.02)              # ... at the foot's present height
-    places.update(legs(), SIX, DT, 0.0, 0.0, 'decomposed', set(), (np.array([0.3, 0.0, 0.0]), 0.0))
+    update(places, legs(), 'decomposed', body_motion=(np.array([0.3, 0.0, 0.0]), 0.0))
     assert places.targets('decomposed', 0.61, set())[1][0] == pytest.approx(CENTRES[0][0] - 0.3 * DT)
     assert 1 not in places.targets('decomposed', 0.61, {1})           # being loaded: force control alone
 
 
 def test_the_position_baseline_holds_every_foot_at_the_altitude_reference():
     places = FootPlaces(P)
-    places.update(legs((0.0, 0.0, 0.05)), SIX, DT, 0.0, 0.0, 'position', set(), None)
+    update(places, legs((0.0, 0.0, 0.05)), 'position')
     assert all(t[2] == pytest.approx(-0.7) for t in places.targets('position', 0.7, set()).values())
 
 
