@@ -18,7 +18,7 @@ from mecant_config import params
 
 from .bagtypes import typestore
 
-__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'walk_figures', 'plot']
+__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'walk_figures', 'plot', 'roll_pitch']
 
 _P = params.load()
 ATTITUDE_DEAD_ZONE = _P['body_control.rules_attitude_6'][0]   # the rules' dead zones [rad, m] (4.1.3)
@@ -57,7 +57,8 @@ class Series:
     diagnostics: list = field(default_factory=list)  # (t, status name, level, message) of every /diagnostics status
 
 
-def _rpy(q) -> tuple[float, float]:
+def roll_pitch(q) -> tuple[float, float]:
+    """Roll and pitch [rad] of a geometry_msgs Quaternion (yaw left out)."""
     roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
     return roll, pitch
@@ -90,7 +91,7 @@ def read_bag(path: str | pathlib.Path) -> Series:
     if odom:
         s.t = np.array([t for t, _ in odom])
         s.altitude = np.array([m.pose.pose.position.z for _, m in odom])
-        rp = np.array([_rpy(m.pose.pose.orientation) for _, m in odom])
+        rp = np.array([roll_pitch(m.pose.pose.orientation) for _, m in odom])
         s.roll, s.pitch = rp[:, 0], rp[:, 1]
         s.xy = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for _, m in odom])
     body = topic('/body/state')

@@ -12,6 +12,7 @@ import sys
 import time
 from typing import Callable
 
+from .analysis import roll_pitch
 from .testing import NodeProcesses
 
 __all__ = ['Probe', 'readme_graph', 'killed_body_controller', 'rogue_command_publisher', 'killed_leg_controller',
@@ -60,9 +61,7 @@ class Probe:
         self.executor.add_node(self.node)
 
     def _odom(self, m) -> None:
-        q = m.pose.pose.orientation
-        roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y))
-        pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
+        roll, pitch = roll_pitch(m.pose.pose.orientation)
         self.pose.append((_stamp(m.header), m.pose.pose.position.z, roll, pitch))
 
     @property
