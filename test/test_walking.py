@@ -1,4 +1,6 @@
-"""Walking closed loop (issue 7) on the offline machine: same modules as the graph, deterministic."""
+"""Walking closed loop on the offline machine: same modules as the graph, deterministic."""
+import functools
+
 import numpy as np
 import pytest
 
@@ -8,6 +10,8 @@ from mecant_bringup.graph import record_run
 from mecant_bringup.offline import OfflineMachine
 from mecant_bringup.runs import load_run
 from mecant_config import params
+
+P = params.load()
 
 
 def walk(scheme: str, seconds: float, scenario='flat', speed=0.1, overrides=None, forces=None, feet=None):
@@ -39,7 +43,7 @@ def test_force_controlled_schemes_walk_forward_level_without_touching_the_belly(
     r, steps, _ = walk(scheme, 15.0)
     assert r[-1, 0] > 0.2                                   # moved forward
     assert steps == set(range(1, 7))                         # every leg stepped
-    assert r[:, 1].min() > params.load()['machine.belly_altitude'] + 0.05
+    assert r[:, 1].min() > P['machine.belly_altitude'] + A.BELLY_CLEARANCE
     assert np.degrees(np.abs(r[:, 2:]).max()) < 5.0
 
 
@@ -52,7 +56,7 @@ def max_slip(forces) -> float:
 
 def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
     """Decomposed (6.2): position loops keep the thrust they built while a leg's normal force
-    comes and goes; with the friction guard the supporting feet stay below the issue's 0.4."""
+    comes and goes; with the friction guard the supporting feet stay below the walking target's 0.4."""
     ratios = {}
     for name, gain in (('guard', None), ('none', [0.0, 0.0, 0.0])):
         forces = []
@@ -62,29 +66,34 @@ def test_the_friction_guard_keeps_decomposed_feet_from_slipping():
     assert ratios['guard'] < 0.4 and ratios['guard'] < 0.7 * ratios['none'], ratios
 
 
-SOFT_LOWEST = 0.53   # [m] walk_soft's first 20 s: the body origin at its lowest over the undisturbed surface
+@functools.cache
+def soft_walk(scheme: str, sinkage: bool = True) -> tuple[float, float]:
+    """20 s of walking along soft_path's bog patches at 0.1 m/s, offline: the body origin's lowest
+    altitude over the undisturbed surface [m] and the supporting feet's max F_t/F_n."""
+    forces = []
+    r, _, _ = walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces,
+                   overrides=None if sinkage else {'body_control.sinkage_limit': 0.0})
+    return float(r[:, 1].min()), max_slip(forces)
 
 
 @pytest.mark.parametrize('scheme', ['support', 'decomposed'])
-def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target_and_the_body_above_the_surface(scheme):
-    """Issue 7's max F_t/F_n < 0.4 along walk_soft's patches at its 0.1 m/s (0.17 and 0.24 here).
-    Offline and so repeatable; the graph's 60 s runs spread wider (docs/WALKING.md, Results).
-    The altitude is held over the surface, not over the sunken feet: lowest 0.545 and 0.539 m here."""
-    forces = []
-    r, _, _ = walk(scheme, 20.0, scenario='soft_path', speed=0.1, forces=forces)
-    assert max_slip(forces) < 0.4
-    assert r[:, 1].min() > SOFT_LOWEST
+def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target_and_the_body_off_the_ground(scheme):
+    """The walking target's max F_t/F_n < 0.4 and no belly contact, along the bog patches.
+    Offline and so repeatable; the graph's 60 s runs are in docs/WALKING.md, Results."""
+    lowest, slip = soft_walk(scheme)
+    assert slip < 0.4
+    assert lowest > P['machine.belly_altitude'] + A.BELLY_CLEARANCE
 
 
-def test_without_the_sinkage_the_body_goes_down_with_its_feet():
-    """What the test above guards against: over the feet as they are (4.1.3) the body comes down
-    with them as they sink into the bog patches (lowest 0.51 m here)."""
-    r, _, _ = walk('support', 20.0, scenario='soft_path', speed=0.1, overrides={'body_control.sinkage_limit': 0.0})
-    assert r[:, 1].min() < SOFT_LOWEST - 0.015
+def test_the_altitude_is_held_over_the_surface_not_over_the_sunken_feet():
+    """Over the feet as they are (4.1.3, ``sinkage_limit`` 0) the body comes down with them as they
+    sink into the bog patches; held over the surface where they landed, it stays higher by more
+    than the sinkage it ignores (``sinkage_deadband``)."""
+    assert soft_walk('support')[0] - soft_walk('support', sinkage=False)[0] > P['body_control.sinkage_deadband']
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):
-    """The thesis's claim (issue 7), on the ROS graph and from the bags: walk_soft, same seeded run,
+    """The thesis's claim, on the ROS graph and from the bags: walk_soft, same seeded run,
     both force-controlled schemes against the position-controlled baseline."""
     run = load_run('walk_soft')
     f = {}
@@ -96,10 +105,8 @@ def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp
     for scheme in ('support', 'decomposed'):
         s = f[scheme]
         assert s['belly_contacts'] == 0 and s['max_attitude'] < 5.0, (scheme, f)
-        # The issue's target is half the baseline's RMS roll and pitch. Pitch has a wide margin
-        # (0.1-0.2 of it); roll lands at 0.3-0.5 in most runs and up to 0.51 in a few
-        # (docs/WALKING.md), so the test checks the roll with room for that spread.
-        assert s['rms_roll'] <= 0.65 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
+        # The target: at most half the baseline's RMS roll and pitch.
+        assert s['rms_roll'] <= 0.5 * p['rms_roll'] and s['rms_pitch'] <= 0.5 * p['rms_pitch'], (scheme, f)
         assert s['energy'] < p['energy'] and s['interaction_force'] < p['interaction_force'], (scheme, f)
 
 

@@ -7,11 +7,14 @@ import pytest
 from mecant_body_ctrl import gait as G
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator
 from mecant_body_ctrl.schemes import leg_commands
+from mecant_body_ctrl.support import Support
+from mecant_body_ctrl.walking import SHIFT_SPEED, Walking
 from mecant_leg_ctrl.leg import MODE_DECOMPOSED, MODE_SUPPORT
 from mecant_config import params
 
 P = params.load()
 CENTRES = np.asarray(P['machine.nominal_feet']).reshape(6, 3)
+HIPS = np.asarray(P['machine.hip_positions']).reshape(6, 3)
 
 
 def walk(gait, t, feet, contact, velocity, yaw_rate, moving, can_lift, **kw):
@@ -219,18 +222,26 @@ def test_a_foot_near_the_ground_moves_with_it():
 def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
     c = BodyController(P)
     c.set_mode('walk')
-    t = 0.0
-    legs = legs_at(CENTRES, t)
-    for i in (3, 4):                       # in the air: legs 1, 2, 5, 6 support
-        legs[i] = LegInput(CENTRES[i - 1] + [0, 0, 0.1], np.array([0.3, 0.3, 0.0]), t, contact=False)
-    c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
-    # Lifting leg 1 would leave 2, 5, 6, with the centre of gravity on the edge of their triangle.
-    c.walking.gait.swings[1] = G.Swing(t + 0.3, CENTRES[0].copy(), CENTRES[0].copy())
-    out = c.step(t + 0.033, {i: LegInput(g.foot, g.joints, t + 0.033, g.contact) for i, g in legs.items()},
-                 0.0, 0.0, np.zeros(3), Operator())
-    assert 1 not in c.walking.gait.swings and 1 not in c.support.lifted
-    assert out.forces[1][2] > 1000.0
-    assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
+    forward = Operator(velocity=np.array([0.1, 0.0, 0.0]), deadman=True)
+    feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
+    feet[1][0] -= 0.2                      # leg 1 nearest its boundary: the free gait steps it first
+    feet[2][0] -= 0.1                      # legs 2, 5 and 6 leave the centre of gravity outside their triangle
+    t, out = 0.0, None
+    while out is None or out.forces[1][2] > 0.9 * out.forces[2][2]:
+        out = c.step(t, {i: LegInput(f.copy(), np.array([0.3, 0.3, 0.0]), t) for i, f in feet.items()},
+                     0.0, 0.0, np.zeros(3), forward)
+        t += 0.033
+        assert t < 0.3, 'leg 1 was never unloaded'
+    # Legs 3 and 4 lose the ground while leg 1 is being unloaded: 2, 5 and 6 cannot carry the body.
+    for k in range(20):
+        legs = {i: LegInput(f.copy(), np.array([0.3, 0.3, 0.0]), t) for i, f in feet.items()}
+        for i in (3, 4):
+            legs[i] = LegInput(feet[i] + [0, 0, 0.1], np.array([0.3, 0.3, 0.0]), t, contact=False)
+        out = c.step(t, legs, 0.0, 0.0, np.zeros(3), forward)
+        assert 1 in out.support and 1 not in out.swing, (k, out.forces)        # the step is called off ...
+        assert sum(f[2] for f in out.forces.values()) == pytest.approx(out.wrench[2], rel=1e-6)
+        t += 0.033
+    assert out.forces[1][2] > 1000.0                         # ... and the leg loaded back
 
 
 def test_decomposed_places_yield_to_the_force_the_legs_spend_against_each_other():
@@ -256,11 +267,17 @@ def test_a_body_waiting_for_a_leg_that_cannot_step_moves_over_the_others():
     feet = {i: CENTRES[i - 1] + [0.25, 0, 0] for i in range(1, 7)}   # 1-4, 6 stepped far ahead ...
     feet[5] = CENTRES[4] - [0.42, 0, 0]                                 # ... leg 5 is left at its reach
     legs = {i: LegInput(f, np.array([0.3, 0.3, 0.0]), 0.0) for i, f in feet.items()}
-    c.walking.gait.duty = {i: (0.0 if i == 5 else 3.0) for i in feet}
     assert not c.can_lift(legs, [5])                         # without 5 the cg is at the polygon's edge
-    v = c.walking.shift_over_support(legs, stuck=True)
-    assert v[0] > 0.02 and np.linalg.norm(v) <= 0.05 + 1e-9  # forward, over the legs that stay
-    assert np.all(c.walking.shift_over_support(legs, stuck=False) == 0.0)
+
+    def plan(op):
+        w = Walking(P, CENTRES, HIPS, P['machine.cg_offset'])
+        w.plan(0.0, legs, op, support=Support(P), held=False, altitude_ref=P['machine.nominal_altitude'],
+               can_lift=c.can_lift, body_motion=(np.zeros(3), 0.0))
+        return w
+    w = plan(Operator(velocity=np.array([0.1, 0.0, 0.0]), deadman=True))
+    assert w.targets == {} and w.scale == 0.0                # leg 5 cannot step, the body cannot go on
+    assert w.shift[0] > 0.02 and np.linalg.norm(w.shift) <= SHIFT_SPEED + 1e-9   # forward, over the legs that stay
+    assert np.all(plan(Operator()).shift == 0.0)             # dead-man released: the body stays
 
 
 def test_a_transfer_the_rotary_cannot_follow_gets_a_longer_swing():
