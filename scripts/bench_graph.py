@@ -45,7 +45,7 @@ def in_process(args):
     with MachineGraph(args.scenario) as g:
         sim = g.sim
         published: list[tuple[float, float]] = []       # (sim time, wall) of sensor samples
-        orig_pub, orig_valve = sim.publish_sensors, sim._on_valve
+        orig_pub, orig_valve = sim.publish_sensors, sim.on_valve
 
         def pub(stamp):
             published.append((sim.sim.t, time.perf_counter()))

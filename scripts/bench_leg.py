@@ -23,20 +23,14 @@ from mecant_sim import hydraulics as H
 
 def model_cost(p, compiled: bool, steps: int) -> float:
     """Wall seconds per simulated second for 18 actuators at 1 kHz."""
-    m = H.HydraulicModel(H.ActuatorParams.from_params(p))
+    m = H.HydraulicModel(H.ActuatorParams.from_params(p), compiled=compiled)
     m.set_state(0.1, 1000.0)
-    kernel = H._rk4
-    if not compiled:
-        H._rk4 = getattr(kernel, 'py_func', kernel)
-    try:
-        u, xl, vl = np.full(18, 0.05), m.state.x.copy(), np.zeros(18)
+    u, xl, vl = np.full(18, 0.05), m.state.x.copy(), np.zeros(18)
+    m.step(0.001, u, xl, vl)
+    t0 = time.perf_counter()
+    for _ in range(steps):
         m.step(0.001, u, xl, vl)
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            m.step(0.001, u, xl, vl)
-        return (time.perf_counter() - t0) / steps * 1000.0
-    finally:
-        H._rk4 = kernel
+    return (time.perf_counter() - t0) / steps * 1000.0
 
 
 def controller_cost(p, cycles: int = 3000) -> np.ndarray:

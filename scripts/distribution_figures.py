@@ -135,11 +135,11 @@ def flop_count(n: int) -> int:
     z = [Count(v) for v in SIX[:n, 2]]
     w = [Count(v) for v in (100.0, 50.0, W, 10.0, 20.0, 30.0)]
     Count.ops = 0
-    sums = D._sums(x, y)
-    fx, fy = D._horizontal(x, y, sums, w[0], w[1], w[5])
+    sums = D.phase_sums(x, y)
+    fx, fy = D.horizontal_phase(x, y, sums, w[0], w[1], w[5])
     tx = w[3] + sum((a * b for a, b in zip(z, fy)), Count(0.0))
     ty = w[4] - sum((a * b for a, b in zip(z, fx)), Count(0.0))
-    D._vertical(x, y, sums, w[2], tx, ty)
+    D.vertical_phase(x, y, sums, w[2], tx, ty)
     return Count.ops
 
 

@@ -30,7 +30,7 @@ def test_in_process_recorder_writes_custom_types_unchanged(mecant_nodes, tmp_pat
     pub = node.create_publisher(LegState, 'leg_3/state', 10)
     rec = BagRecorder(node, tmp_path / 'bag', ['/leg_3/state'])
     graph.spin(0.3)
-    rec._scan()
+    rec.scan()
     graph.spin(0.3)
     for k in range(20):
         pub.publish(LegState(leg_id=3, fault=k % 5, actuator_force=[1.0, float(k), 3.0]))

@@ -115,7 +115,7 @@ def touchdown_speeds(feet) -> np.ndarray:
     contact) after more than 0.2 s in the air (``walk``'s ``feet``)."""
     t = np.array([r[0] for r in feet])
     v = np.linalg.norm(np.gradient(np.array([r[1][:, :2] for r in feet]), t, axis=0), axis=2).T
-    on = A._time_on_ground(t, np.array([r[2][:, 2] for r in feet]).T) >= 0.0
+    on = A.time_on_ground(t, np.array([r[2][:, 2] for r in feet]).T) >= 0.0
     out = []
     for k in range(6):
         down = np.flatnonzero(on[k])

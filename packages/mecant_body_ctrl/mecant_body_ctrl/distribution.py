@@ -24,7 +24,8 @@ import numpy as np
 from .errors import DegenerateSupport, InfeasibleDistribution
 
 __all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant', 'plane_rotation',
-           'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs', 'vertical_with_thrust']
+           'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs', 'vertical_with_thrust',
+           'phase_sums', 'horizontal_phase', 'vertical_phase']
 
 PLANES = ('body', 'terrain', 'force_normal')
 
@@ -45,7 +46,7 @@ def check_inputs(feet, wrench, area: bool = True) -> tuple[np.ndarray, np.ndarra
     if not math.isfinite(float(wrench.sum())):
         raise ValueError('wrench contains NaN or inf')
     if area:
-        _check_area(n, _sums(feet[:, 0].tolist(), feet[:, 1].tolist()))
+        _check_area(n, phase_sums(feet[:, 0].tolist(), feet[:, 1].tolist()))
     return feet, wrench
 
 
@@ -123,7 +124,7 @@ def terrain_normal_from_feet(feet) -> np.ndarray:
     return n / np.linalg.norm(n)
 
 
-def _sums(x, y):
+def phase_sums(x, y):
     """The sums of Eq. 41-43 that both phases use (Python floats: N <= 6)."""
     sx, sy = sum(x), sum(y)
     s2x = sum(a * a for a in x)
@@ -132,7 +133,7 @@ def _sums(x, y):
     return sx, sy, s2x, s2y, sxy
 
 
-def _horizontal(x, y, sums, fx, fy, tz):
+def horizontal_phase(x, y, sums, fx, fy, tz):
     """Phase 1 closed form (App. B, Eq. 44-45, 51-52): min-norm F_x, F_y for Fx, Fy, Tz.
 
     (B B^T)^-1 by its adjugate over the sums sx, sy, s2x + s2y; then
@@ -150,7 +151,7 @@ def _horizontal(x, y, sums, fx, fy, tz):
     return [u0 - b * u2 for b in y], [u1 + a * u2 for a in x]
 
 
-def _vertical(x, y, sums, fz, tx, ty):
+def vertical_phase(x, y, sums, fz, tx, ty):
     """Phase 2 closed form (App. C, Eq. 48-50, 53): min-norm F_z for Fz and corrected Tx, Ty.
 
     F_iz = det^-1 [(k1 r_ix + k2 r_iy + k3) Fz + (k4 r_ix + k5 r_iy + k2) Tx
@@ -197,12 +198,12 @@ def two_phase(feet, wrench, plane: str = 'body', terrain_normal=None) -> np.ndar
         wrench = (wrench.reshape(2, 3) @ rot.T).ravel()
     x, y, z = feet[:, 0].tolist(), feet[:, 1].tolist(), feet[:, 2].tolist()
     w = wrench.tolist()
-    sums = _sums(x, y)
+    sums = phase_sums(x, y)
     _check_area(len(x), sums)
-    fx, fy = _horizontal(x, y, sums, w[0], w[1], w[5])
+    fx, fy = horizontal_phase(x, y, sums, w[0], w[1], w[5])
     tx = w[3] + sum(a * b for a, b in zip(z, fy))        # Eq. 46
     ty = w[4] - sum(a * b for a, b in zip(z, fx))        # Eq. 47
-    fz = _vertical(x, y, sums, w[2], tx, ty)
+    fz = vertical_phase(x, y, sums, w[2], tx, ty)
     forces = np.array([fx, fy, fz]).T
     return forces if rot is None else forces @ rot     # P^-1 = P^T (Eq. 55)
 
@@ -221,12 +222,12 @@ def vertical_with_thrust(feet, wrench, thrust) -> np.ndarray:
     if thrust.shape != (len(feet), 2) or not np.all(np.isfinite(thrust)):
         raise ValueError(f'thrust must be finite, one (F_x, F_y) per foot, got shape {thrust.shape}')
     x, y, z = feet[:, 0].tolist(), feet[:, 1].tolist(), feet[:, 2].tolist()
-    sums = _sums(x, y)
+    sums = phase_sums(x, y)
     _check_area(len(x), sums)
     fx, fy = thrust[:, 0].tolist(), thrust[:, 1].tolist()
     tx = float(wrench[3]) + sum(a * b for a, b in zip(z, fy))        # Eq. 46
     ty = float(wrench[4]) - sum(a * b for a, b in zip(z, fx))        # Eq. 47
-    fz = _vertical(x, y, sums, float(wrench[2]), tx, ty)
+    fz = vertical_phase(x, y, sums, float(wrench[2]), tx, ty)
     return np.array([fx, fy, fz]).T
 
 

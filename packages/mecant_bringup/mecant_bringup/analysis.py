@@ -18,7 +18,7 @@ from mecant_config import params
 
 from .bagtypes import typestore
 
-__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'walk_figures', 'plot', 'roll_pitch']
+__all__ = ['Series', 'read_bag', 'METRICS', 'evaluate', 'walk_figures', 'plot', 'roll_pitch', 'time_on_ground']
 
 _P = params.load()
 ATTITUDE_DEAD_ZONE = _P['body_control.rules_attitude_6'][0]   # the rules' dead zones [rad, m] (4.1.3)
@@ -297,7 +297,7 @@ TOUCHDOWN = 0.1          # [s] a foot's first this long on the ground is its tou
 GROUND = 50.0            # [N] a foot carrying more than this is on the ground
 
 
-def _time_on_ground(t: np.ndarray, fn: np.ndarray) -> np.ndarray:
+def time_on_ground(t: np.ndarray, fn: np.ndarray) -> np.ndarray:
     """Seconds each foot has been on the ground at each sample (legs, n); -1 in the air."""
     out = np.full(fn.shape, -1.0)
     for k, f in enumerate(fn):
@@ -314,7 +314,7 @@ def slip_ratios(t: np.ndarray, forces: np.ndarray) -> tuple[float, float]:
     fn = forces[:, :, 2]
     ratio = np.linalg.norm(forces[:, :, :2], axis=2) / np.maximum(fn, 1.0)
     loaded = fn >= LOADED
-    supporting = loaded & (_time_on_ground(t, fn) >= TOUCHDOWN)
+    supporting = loaded & (time_on_ground(t, fn) >= TOUCHDOWN)
     return (float(np.max(ratio[supporting])) if supporting.any() else 0.0,
             float(np.max(ratio[loaded])) if loaded.any() else 0.0)
 

@@ -66,8 +66,8 @@ class BagRecorder:
         self.bags: list[pathlib.Path] = []
         self._open()
         self._last_flush = self._opened = time.monotonic()
-        self._scan()
-        self.node.create_timer(1.0, self._scan, clock=_steady())
+        self.scan()
+        self.node.create_timer(1.0, self.scan, clock=_steady())
 
     # -- bag files ----------------------------------------------------------
     def _open(self):
@@ -100,7 +100,8 @@ class BagRecorder:
             self._last_flush = now
 
     # -- subscriptions ------------------------------------------------------
-    def _scan(self):
+    def scan(self):
+        """Subscribe to the topics (of ``topics``, or all) that have appeared since the last scan."""
         for topic, types in self.node.get_topic_names_and_types():
             if topic in self._subs or (self.topics is not None and topic not in self.topics):
                 continue

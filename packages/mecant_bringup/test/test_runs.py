@@ -68,7 +68,7 @@ def test_attitude_recovery_measures_from_the_peak_back_into_the_dead_zone():
 def test_time_on_ground_restarts_at_every_touch_down():
     t = np.arange(10) * 0.01
     fn = np.array([[0, 600, 600, 600, 0, 0, 700, 700, 700, 700]], float)
-    on = A._time_on_ground(t, fn)[0]
+    on = A.time_on_ground(t, fn)[0]
     assert on[:4] == pytest.approx([-1, 0.0, 0.01, 0.02])
     assert on[4] == -1 and on[6:] == pytest.approx([0.0, 0.01, 0.02, 0.03])
 

@@ -173,7 +173,7 @@ class LegController:
             self.hold = joints.copy()
         return self.kx * (self.hold - joints) - self.kp_hold * self._force_change(est)
 
-    def _position_loop(self, joints, goal, gain, damping, velocity, feedforward=0.0) -> np.ndarray:
+    def position_loop(self, joints, goal, gain, damping, velocity, feedforward=0.0) -> np.ndarray:
         """Rate-limited reference (bumpless from the current position), a P loop, rate damping
         and a feedforward of the reference speed.
 
@@ -304,7 +304,7 @@ class LegController:
         if self.mode == MODE_IDLE:
             return self._out(self._hold(joints, est), status)
         if self.mode in POSITION_CONTROL:
-            u = self._position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
+            u = self.position_loop(joints, goal, self.kx_swing, self.kv_swing, reading.velocity, self.kff)
             u = u - self.kp_swing * self._force_change(est)
             if self.mode == MODE_SWING and est[1] > self.touching_force:
                 u = u + self.guard_gain * self._friction_guard(joints, status.foot_force, status.foot_force[2])
@@ -315,7 +315,7 @@ class LegController:
         u = self.controller.update(ref, est, joints, self.nominal, self.dt)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
-            pos = self._position_loop(joints, goal, self.kx, self.kv, reading.velocity, self.kff)
+            pos = self.position_loop(joints, goal, self.kx, self.kv, reading.velocity, self.kff)
             u = np.array([pos[0], u[1], pos[2]]) + self.guard_gain * self._friction_guard(
                 joints, status.foot_force, command.force[2])
         return self._out(u, status)

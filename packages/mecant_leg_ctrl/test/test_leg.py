@@ -129,7 +129,7 @@ def test_a_lagging_reference_closes_on_its_goal_at_the_braking_deceleration():
         goal = q + np.array([0.0, 0.0, 0.31])
         targets = []
         for _ in range(80):
-            leg._position_loop(q, goal, np.zeros(3), np.zeros(3), np.zeros(3))
+            leg.position_loop(q, goal, np.zeros(3), np.zeros(3), np.zeros(3))
             targets.append(leg.target[2])
         rates = np.diff([q[2], *targets]) / DT
         assert rates.max() <= P['leg_control.position_speed'][2] + 1e-9

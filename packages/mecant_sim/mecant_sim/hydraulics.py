@@ -154,10 +154,12 @@ class HydraulicModel:
     """The actuators of :class:`ActuatorParams`, stepped with :meth:`step`."""
 
     params: ActuatorParams
+    compiled: bool = True          # False: the same kernel as plain Python (scripts/bench_leg.py compares)
     state: HydraulicState = field(init=False)
 
     def __post_init__(self):
         a = self.params
+        self._kernel = _rk4 if self.compiled else getattr(_rk4, 'py_func', _rk4)
         self._table = np.ascontiguousarray(np.stack([getattr(a, k) for k in _COLUMNS], axis=1), float)
         self._shared = np.array([getattr(a, k) for k in _SHARED], float)
         x = np.clip(np.zeros(a.n), a.lo, a.hi)
@@ -197,7 +199,7 @@ class HydraulicModel:
         u = np.clip(np.asarray(voltage, float), -a.voltage_limit, a.voltage_limit)
         u = np.sign(u) * np.maximum(np.abs(u) - a.deadzone, 0.0)
         x, v, pa, pb = s.x.copy(), s.v.copy(), s.pa.copy(), s.pb.copy()
-        flow = _rk4(dt, u, np.broadcast_to(np.asarray(x_load, float), x.shape).copy(),
+        flow = self._kernel(dt, u, np.broadcast_to(np.asarray(x_load, float), x.shape).copy(),
                     np.broadcast_to(np.asarray(v_load, float), x.shape).copy(), s.ps, x, v, pa, pb,
                     self._table, self._shared)
         ps = self._supply(dt, flow)

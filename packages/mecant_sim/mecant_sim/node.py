@@ -103,7 +103,7 @@ class SimulatorNode(Node):
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         command_qos = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         for i in LEGS:
-            self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self._on_valve(i, m),
+            self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self.on_valve(i, m),
                                      command_qos)
         if self.lockstep and self.operator:
             self.create_subscription(Joy, 'joy', self._on_joy, lockstep_qos())
@@ -117,7 +117,8 @@ class SimulatorNode(Node):
         self.rejected.append(why)
         self.get_logger().warn(why, throttle_duration_sec=1.0)
 
-    def _on_valve(self, topic_leg: int, m: ValveCommand):
+    def on_valve(self, topic_leg: int, m: ValveCommand):
+        """A leg's valve voltages: checked (leg id, finite, range), then applied at their lockstep instant."""
         v = list(m.voltage)
         if m.leg_id != topic_leg:
             return self._reject(f'leg_id: valve command for leg {m.leg_id} on leg_{topic_leg}/valve_command')
