@@ -21,7 +21,7 @@ from rclpy.experimental import EventsExecutor
 
 from mecant_config import params as P
 from mecant_sim.hydraulics import HydraulicModel
-from mecant_sim.node import SimulatorNode, _time_msg, spin_until
+from mecant_sim.node import SimulatorNode, time_msg, spin_until
 from mecant_sim.simulation import Simulation
 
 
@@ -54,7 +54,7 @@ def main():
     node = SimulatorNode(context=ctx, parameter_overrides=[rclpy.parameter.Parameter('scenario', value=args.scenario)])
     executor = EventsExecutor(context=ctx)
     executor.add_node(node)
-    stamp = _time_msg(1.0)
+    stamp = time_msg(10 ** 9)
     samples = int(round(d / p['sim.sensor_period']))
     sensors = per_sim_second(lambda: node.publish_sensors(stamp), samples, d)
     from rosgraph_msgs.msg import Clock

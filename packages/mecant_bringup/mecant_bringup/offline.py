@@ -29,10 +29,11 @@ from mecant_config.timing import grids, to_ns, to_s
 from mecant_sim.lockstep import ValveLockstep
 from mecant_sim.simulation import Simulation, quaternion_from_roll_pitch
 
+from .analysis import Series, roll_pitch
 from .digest import TruthDigest
 from .runs import MODES, Run, RunScript, describe
 
-__all__ = ['OfflineMachine', 'swing_transfer', 'transfer_time', 'BASELINE_SWING']
+__all__ = ['OfflineMachine', 'SeriesLog', 'swing_transfer', 'transfer_time', 'BASELINE_SWING']
 
 #: A simpler position servo, the baseline of :func:`swing_transfer`: P and rate damping on the rotary, no
 #: speed feedforward nor pressure feedback, and the cylinders' lumped hose compliance on the rotary motor too.
@@ -41,6 +42,79 @@ BASELINE_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.sw
              'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 
 JOY_MAP = {'axis_vx': 1, 'axis_vy': 0, 'axis_wz': 3, 'enable_button': 4}   # the body node's defaults
+
+
+class _Quaternion:
+    def __init__(self, xyzw):
+        self.x, self.y, self.z, self.w = (float(v) for v in xyzw)
+
+
+class SeriesLog:
+    """What a bag of the graph's run gives :mod:`mecant_bringup.analysis` (an
+    :class:`~mecant_bringup.analysis.Series`), gathered offline: every value the
+    messages would carry, at the stamp they would carry (a bag holds receive times,
+    a few milliseconds later in the lockstep graph)."""
+
+    def __init__(self):
+        self._truth: list[tuple] = []
+        self._body: list[tuple] = []
+        self._wrench: list[tuple] = []
+        self._legs: dict[int, list[tuple]] = {i: [] for i in range(1, 7)}
+        self._cmds: dict[int, list[tuple]] = {i: [] for i in range(1, 7)}
+
+    def truth(self, t: float, tr) -> None:
+        """/sim/truth/odom, /sim/truth/leg_N/foot_force and /sim/truth/sinkage of one sample."""
+        self._truth.append((t, tr.position.copy(), roll_pitch(_Quaternion(tr.orientation)), tr.foot_force.copy(),
+                            tr.sinkage.copy()))
+
+    def leg(self, i: int, t: float, st: Status) -> None:
+        """leg_N/state."""
+        self._legs[i].append((t, *(np.nan_to_num(v).copy() for v in (st.foot_force, st.joints, st.actuator_force,
+                                                                      st.foot_position))))
+
+    def body(self, t: float, cycle, altitude_ref: float, deadman: bool) -> None:
+        """body/state, body/wrench_reference and the leg commands of one body cycle."""
+        out = cycle.out
+        self._body.append((t, altitude_ref, deadman, list(out.support) if out is not None else []))
+        if out is not None:
+            self._wrench.append((t, np.asarray(out.wrench, float).copy()))
+        for i, (_, force, _) in cycle.commands.items():
+            self._cmds[i].append((t, np.array(force, float)))
+
+    def series(self, until: float = float('inf')) -> Series:
+        """The gathered run as a bag of a run of ``until`` [s] holds it: the truth up to that instant,
+        the controllers' outputs before it (those of the last instant come after the run's end)."""
+        s = Series()
+        truth = [r for r in self._truth if r[0] <= until + 1e-9]
+        keep = lambda rows: [r for r in rows if r[0] < until - 1e-9]   # noqa: E731
+        body, wrench = keep(self._body), keep(self._wrench)
+        if truth:
+            s.t = np.array([r[0] for r in truth])
+            pos = np.array([r[1] for r in truth])
+            s.altitude, s.xy = pos[:, 2], pos[:, :2]
+            rp = np.array([r[2] for r in truth])
+            s.roll, s.pitch = rp[:, 0], rp[:, 1]
+            feet = np.array([r[3] for r in truth])
+            for i in range(1, 7):
+                s.true_t[i], s.true[i] = s.t, feet[:, i - 1]
+            s.sink_t, s.sinkage = s.t, np.array([r[4] for r in truth])
+        if body:
+            s.body_t = np.array([r[0] for r in body])
+            s.altitude_ref = np.array([r[1] for r in body])
+            s.deadman = np.array([r[2] for r in body])
+            s.support = [r[3] for r in body]
+        if wrench:
+            s.wrench_t = np.array([r[0] for r in wrench])
+            s.wrench = np.array([r[1] for r in wrench])
+        for i in range(1, 7):
+            if rows := keep(self._legs[i]):
+                s.leg_t[i] = np.array([r[0] for r in rows])
+                s.leg_est[i], s.leg_joints[i], s.leg_act[i], s.leg_foot[i] = (np.array([r[k] for r in rows])
+                                                                              for k in range(1, 5))
+            if rows := keep(self._cmds[i]):
+                s.cmd_t[i] = np.array([r[0] for r in rows])
+                s.cmd[i] = np.array([r[1] for r in rows])
+        return s
 
 
 class OfflineMachine:
@@ -69,6 +143,7 @@ class OfflineMachine:
         self.body_legs: dict[int, LegInput] = {}
         self.log: list[str] = []
         self.digest = TruthDigest()
+        self.series: SeriesLog | None = None     # set one to gather the run for the analysis
 
     def run(self, seconds: float, each_sample: Callable[[float], None] | None = None) -> None:
         """Advance ``seconds``; ``each_sample(t)`` after every sensor sample."""
@@ -94,7 +169,10 @@ class OfflineMachine:
         imu = self.sim.imu(self.p['sim.sensor_period'])
         self.body_schedule.put_imu(t, (*attitude_from_quaternion(*quaternion_from_roll_pitch(imu.roll, imu.pitch)),
                                        np.array(imu.rate.tolist())))
-        self.digest.add_truth(t, self.sim.truth())
+        truth = self.sim.truth()
+        self.digest.add_truth(t, truth)
+        if self.series is not None:
+            self.series.truth(to_s(t), truth)
         if self.script is not None:
             self._operator(t)
         while self._legs() + self._body():
@@ -146,6 +224,8 @@ class OfflineMachine:
                 u, st = leg.step(to_s(s), reading, own or command, earlier)
                 self.status[i - 1] = st
                 self.valves.put(i, s, u.tolist())
+                if self.series is not None:
+                    self.series.leg(i, to_s(s), st)
                 try:
                     state = leg_input(i, np.nan_to_num(st.foot_position), np.nan_to_num(st.joints), to_s(s),
                                       st.contact, st.fault, np.nan_to_num(st.foot_force))
@@ -160,9 +240,12 @@ class OfflineMachine:
         while (ready := self.body_schedule.next()) is not None:
             b, legs, attitude, operator = ready
             self.body_legs = legs
-            cycle = self.body.cycle(to_s(b), legs, attitude, operator if self.script is not None else self.operator)
+            op = operator if self.script is not None else self.operator
+            cycle = self.body.cycle(to_s(b), legs, attitude, op)
             if cycle.out is not None:
                 self.out = cycle.out
+            if self.series is not None:
+                self.series.body(to_s(b), cycle, self.body.altitude_ref, bool(op is not None and op.deadman))
             for i, (mode, force, position) in cycle.commands.items():
                 self.schedules[i - 1].put_command(b, Command(to_s(b), i, int(mode), np.array(force, float),
                                                              np.array(position, float)))

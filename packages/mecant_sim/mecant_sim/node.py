@@ -53,7 +53,8 @@ CLOCK_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durabili
                        history=HistoryPolicy.KEEP_LAST)
 
 
-def _time_msg(ns: int) -> Time:
+def time_msg(ns: int) -> Time:
+    """builtin_interfaces Time of ``ns`` nanoseconds."""
     return Time(sec=ns // NS, nanosec=ns % NS)
 
 
@@ -197,7 +198,7 @@ class SimulatorNode(Node):
         if t == self._published:
             return
         self._published = t
-        stamp = _time_msg(t)
+        stamp = time_msg(t)
         if t % self.clock_ns == 0:
             self.clock_pub.publish(Clock(clock=stamp))
         k = self.sample.index(t)
@@ -280,7 +281,7 @@ class SimulatorNode(Node):
         if now - self._reminded < 0.2:
             return
         self._reminded = now
-        self.clock_pub.publish(Clock(clock=_time_msg(self.sim.t_ns)))
+        self.clock_pub.publish(Clock(clock=time_msg(self.sim.t_ns)))
 
     def advance(self, seconds: float):
         """``seconds`` of physics without serving callbacks (no lockstep: tests spin in between)."""
