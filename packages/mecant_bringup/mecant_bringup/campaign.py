@@ -56,7 +56,7 @@ from . import analysis as A
 from .runs import load_run
 
 __all__ = ['Campaign', 'Case', 'CampaignError', 'load_campaign', 'expand', 'run_case', 'run_campaign',
-           'read_rows', 'summary', 'write_table', 'code_version']
+           'read_rows', 'summary', 'wide_table', 'write_table', 'code_version', 'scenario_of', 'parse_campaign']
 
 WALKING_FIGURES = ('rms_roll', 'rms_pitch', 'max_attitude', 'altitude_error', 'interaction_force', 'energy',
                    'max_slip_ratio', 'touchdown_slip_ratio', 'belly_contacts', 'speed')
@@ -375,9 +375,42 @@ def write_table(c: Campaign, out: pathlib.Path) -> list[pathlib.Path]:
         rate = '' if math.isnan(r['pass_rate']) else f'{100 * r["pass_rate"]:.0f} %'
         lines.append(f'| {r["run"]} | {r["variant"]} | {r["parameters"]} | {r["metric"]} | {r["cases"]} | '
                      f'{_fmt(r["median"])} | {_fmt(r["p5"])} - {_fmt(r["p95"])} | {rate} |')
-    (out / 'summary.md').write_text('\n'.join(lines) + '\n')
+    (out / 'summary.md').write_text('\n'.join(lines) + '\n' + wide_table(c, rows))
     files.append(out / 'summary.md')
     return files + _plots(c, rows, out)
+
+
+WIDE = (('rms_roll', 'RMS roll [deg]', 1.0, '{:.2f}'), ('rms_pitch', 'RMS pitch [deg]', 1.0, '{:.2f}'),
+        ('max_attitude', 'max att. [deg]', 1.0, '{:.1f}'), ('altitude_error', 'alt. RMS [mm]', 1e3, '{:.0f}'),
+        ('interaction_force', 'interaction [N]', 1.0, '{:.0f}'), ('energy', 'energy [kJ]', 1e-3, '{:.1f}'),
+        ('max_slip_ratio', 'max Ft/Fn', 1.0, '{:.2f}'), ('belly_contacts', 'belly', 1.0, '{:.0f}'),
+        ('speed', 'speed [m/s]', 1.0, '{:.3f}'))
+
+
+def wide_table(c: Campaign, rows: dict[str, dict]) -> str:
+    """Markdown, one row per run, variant and parameter set: the walking figures' medians with their
+    5-95 % range, and the share of cases that passed every metric of their run file."""
+    groups: dict[tuple, list[dict]] = {}
+    for case in expand(c):
+        if case.key in rows:
+            groups.setdefault((case.run, case.variant, case.parameters), []).append(rows[case.key])
+    cols = [w for w in WIDE if any(w[0] in (r.get('figures') or {}) for rs in groups.values() for r in rs)]
+    if not cols:
+        return ''
+    lines = ['', 'Walking figures: median (5-95 %) over the cases; "passed": cases that met every metric of '
+             'their run file.', '',
+             '| run | variant | parameters | cases | ' + ' | '.join(w[1] for w in cols) + ' | passed |',
+             '| --- | --- | --- | ---: | ' + ' | '.join('---:' for _ in cols) + ' | ---: |']
+    for (run, variant, pset), rs in groups.items():
+        cells = []
+        for key, _, scale, fmt in cols:
+            v = np.array([(r.get('figures') or {}).get(key, math.nan) for r in rs], float) * scale
+            v = v[np.isfinite(v)]
+            lo, med, hi = np.percentile(v, [5, 50, 95]) if len(v) else (math.nan,) * 3
+            cells.append(f'{fmt.format(med)} ({fmt.format(lo)}-{fmt.format(hi)})' if len(v) > 1 else fmt.format(med))
+        passed = sum(1 for r in rs if not r['error'] and all(m['ok'] for m in r['metrics'].values()))
+        lines.append(f'| {run} | {variant} | {pset} | {len(rs)} | ' + ' | '.join(cells) + f' | {passed}/{len(rs)} |')
+    return '\n'.join(lines) + '\n'
 
 
 def _plots(c: Campaign, rows: dict, out: pathlib.Path) -> list[pathlib.Path]:

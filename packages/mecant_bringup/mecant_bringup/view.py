@@ -1,0 +1,193 @@
+"""The live view: a Foxglove WebSocket server that forwards the graph's topics and adds the 3D scene.
+
+:class:`ViewBridge` runs on a helper node of the graph. Every ROS topic it
+discovers is forwarded as it is: the serialized CDR bytes of a raw
+subscription, under a channel whose schema is the ROS 2 message definition
+(``ros2msg``, from the typestore of :mod:`mecant_bringup.bagtypes`, so
+``mecant_msgs`` decode in Foxglove too). On top it publishes, at
+``rate`` Hz of wall time, the scene of :class:`mecant_bringup.scene.MachineView`
+on ``/scene`` (``foxglove.SceneUpdate``), its frames on ``/tf``
+(``foxglove.FrameTransforms``) and the layout's plot records on
+``/view/attitude`` and ``/view/feet`` (JSON).
+
+Nothing is encoded for nobody: a forwarded message is handed on only when a
+viewer subscribes to its channel, the scene's state topics are deserialized
+only while a viewer subscribes to the scene, frames or plots, and the scene
+is built only then. The server is foxglove-sdk's (the maintained Foxglove
+SDK, a Rust server: serialization and sockets do not run on the Python
+interpreter the graph shares); it listens on localhost unless told
+otherwise.
+
+:class:`ViewClient` is a minimal client of the Foxglove WebSocket protocol
+(subscribe, receive message data) for tests and ``bench_graph.py --view``.
+"""
+from __future__ import annotations
+
+import asyncio
+import json
+import struct
+import threading
+import time
+
+import foxglove
+from foxglove import Channel, Schema
+from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
+from rclpy.clock import Clock, ClockType
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
+
+
+from .bagtypes import typestore
+from .recorder import get_message
+from .scene import MachineView
+
+__all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS']
+
+SCENE_TOPICS = ('/scene', '/tf', '/view/attitude', '/view/feet')
+_STATE = {'/sim/truth/odom', '/body/state'} | {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
+
+
+class ViewBridge:
+    """Forwards the graph's topics to a Foxglove WebSocket server and adds the machine's scene."""
+
+    def __init__(self, node, p: dict, *, host: str = '127.0.0.1', port: int = 8765, rate: float = 10.0,
+                 terrain=None, topics: list[str] | None = None):
+        self.node, self.topics = node, topics
+        self.view = MachineView(p, terrain)
+        self.ctx = foxglove.Context()
+        self.server = foxglove.start_server(name='mecant', host=host, port=port, context=self.ctx)
+        self.port = self.server.port
+        self.store = typestore()
+        self.channels: dict[str, Channel] = {}
+        self._subs = {}
+        self.scene_channel = SceneUpdateChannel('/scene', context=self.ctx)
+        self.tf_channel = FrameTransformsChannel('/tf', context=self.ctx)
+        self.plot_channels = {t: Channel(t, message_encoding='json', context=self.ctx,
+                                         schema={'type': 'object'}) for t in ('/view/attitude', '/view/feet')}
+        self._terrain_sent = 0.0
+        self.forwarded = 0
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        node.create_timer(1.0, self.scan, clock=steady)
+        node.create_timer(1.0 / rate, self.publish_scene, clock=steady)
+        self.scan()
+
+    def close(self) -> None:
+        self.server.stop()
+
+    @property
+    def watched(self) -> bool:
+        """A viewer subscribes to the scene, its frames or its plots."""
+        return self.scene_channel.has_sinks() or self.tf_channel.has_sinks() or \
+            any(c.has_sinks() for c in self.plot_channels.values())
+
+    def scan(self) -> None:
+        """Forward the topics that appeared since the last scan."""
+        for topic, types in self.node.get_topic_names_and_types():
+            if topic in self._subs or topic in SCENE_TOPICS or (self.topics is not None and topic not in self.topics):
+                continue
+            msgtype = types[0]
+            try:
+                cls = get_message(msgtype)
+                definition, _ = self.store.generate_msgdef(msgtype, ros_version=2)
+            except (KeyError, AttributeError, ModuleNotFoundError, ValueError):
+                self.node.get_logger().warn(f'view: {topic} has unknown type {msgtype}; not forwarded',
+                                            throttle_duration_sec=10.0)
+                self._subs[topic] = None
+                continue
+            ch = Channel(topic, schema=Schema(name=msgtype, encoding='ros2msg', data=definition.encode()),
+                         message_encoding='cdr', context=self.ctx)
+            self.channels[topic] = ch
+            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+            self._subs[topic] = self.node.create_subscription(
+                cls, topic, lambda raw, topic=topic, ch=ch, cls=cls: self._on_message(topic, ch, cls, raw), qos,
+                raw=True)
+
+    def _now(self) -> int:
+        return self.node.get_clock().now().nanoseconds
+
+    def _on_message(self, topic: str, ch: Channel, cls, raw: bytes) -> None:
+        if ch.has_sinks():
+            ch.log(bytes(raw), log_time=self._now())
+            self.forwarded += 1
+        if topic in _STATE and self.watched:
+            self._update(topic, deserialize_message(raw, cls))
+
+    def _update(self, topic: str, m) -> None:
+        v = self.view
+        if topic == '/sim/truth/odom':
+            q = m.pose.pose.orientation
+            pos = m.pose.pose.position
+            v.truth((pos.x, pos.y, pos.z), (q.x, q.y, q.z, q.w))
+        elif topic == '/body/state':
+            v.body_state(m.mode, m.support_legs, m.altitude, m.altitude_reference, m.roll, m.pitch)
+        elif topic.endswith('/state'):
+            f, p = m.foot_force, m.foot_position
+            v.leg_state(m.leg_id, m.joint_position, (p.x, p.y, p.z), (f.x, f.y, f.z), m.contact, m.fault)
+        else:
+            v.leg_command(int(topic.split('/')[1].split('_')[1]), (m.force.x, m.force.y, m.force.z))
+
+    def publish_scene(self) -> None:
+        if not self.watched:
+            return
+        now = self._now()
+        terrain = time.monotonic() - self._terrain_sent > 5.0       # the terrain (big, static) every 5 s
+        if terrain:
+            self._terrain_sent = time.monotonic()
+        self.scene_channel.log(self.view.scene(now, terrain=terrain), log_time=now)
+        self.tf_channel.log(self.view.frames(now), log_time=now)
+        for topic, record in self.view.plots().items():
+            self.plot_channels[topic].log(json.dumps(record), log_time=now)
+
+
+class ViewClient:
+    """A Foxglove WebSocket client on its own thread: ``subscribe(topics)``, then :attr:`received`
+    holds (topic, log time [ns], payload bytes) and :attr:`channels` the advertised channels."""
+
+    def __init__(self, url: str, topics: list[str] | None = None, keep: bool = True):
+        self.url, self.topics, self.keep = url, topics, keep
+        self.channels: dict[int, dict] = {}
+        self.received: list[tuple[str, int, bytes]] = []
+        self.counts: dict[str, int] = {}
+        self._subscribed: dict[int, str] = {}
+        self._stop = threading.Event()
+        self.error: BaseException | None = None
+        self._thread = threading.Thread(target=lambda: asyncio.run(self._main()), daemon=True)
+        self._thread.start()
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(5.0)
+
+    def by_topic(self, topic: str) -> list[tuple[int, bytes]]:
+        return [(t, data) for name, t, data in self.received if name == topic]
+
+    async def _main(self) -> None:
+        import websockets
+        try:
+            async with websockets.connect(self.url, subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'], max_size=None) as ws:
+                next_id = 1
+                while not self._stop.is_set():
+                    try:
+                        msg = await asyncio.wait_for(ws.recv(), 0.2)
+                    except asyncio.TimeoutError:
+                        continue
+                    if isinstance(msg, str):
+                        d = json.loads(msg)
+                        if d.get('op') == 'advertise':
+                            subs = []
+                            for ch in d['channels']:
+                                self.channels[ch['id']] = ch
+                                if self.topics is None or ch['topic'] in self.topics:
+                                    self._subscribed[next_id] = ch['topic']
+                                    subs.append({'id': next_id, 'channelId': ch['id']})
+                                    next_id += 1
+                            if subs:
+                                await ws.send(json.dumps({'op': 'subscribe', 'subscriptions': subs}))
+                    elif msg[0] == 0x01:              # message data: op, subscription id, log time, payload
+                        sub, t = struct.unpack_from('<IQ', msg, 1)
+                        topic = self._subscribed.get(sub, '?')
+                        self.counts[topic] = self.counts.get(topic, 0) + 1
+                        if self.keep:
+                            self.received.append((topic, t, bytes(msg[13:])))
+        except Exception as exc:    # noqa: BLE001 - reported to the caller, not lost on the thread
+            self.error = exc
