@@ -2,7 +2,7 @@
 """Run a campaign (run files x seeds x variants x parameter sets) and write its table and plots.
 
     python scripts/campaign.py campaigns/schemes.yaml [--out out/campaigns/NAME] [--workers N]
-                               [--scheduler tcp://HOST:8786] [--limit N] [--table-only]
+                               [--scheduler tcp://HOST:8786] [--limit N] [--retry-failed] [--table-only]
 
 Every case runs on the offline runner, whose truth is bit for bit the graph's
 (``scripts/check_repeatable.py``). Finished cases are appended to
@@ -32,6 +32,7 @@ def main(argv=None) -> int:
     ap.add_argument('--workers', type=int, default=os.cpu_count() or 1, help='local processes (default: the cores)')
     ap.add_argument('--scheduler', help='address of a Dask distributed scheduler, e.g. tcp://10.0.0.5:8786')
     ap.add_argument('--limit', type=int, help='run at most N more cases, then write the table')
+    ap.add_argument('--retry-failed', action='store_true', help='run the cases that raised again')
     ap.add_argument('--table-only', action='store_true', help='write the table from the cases done; run none')
     args = ap.parse_args(argv)
     try:
@@ -57,7 +58,8 @@ def main(argv=None) -> int:
             executor = ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context('spawn'))
         try:
             with executor:
-                ran, found = run_campaign(c, out, executor, limit=args.limit, progress=progress)
+                ran, found = run_campaign(c, out, executor, limit=args.limit, retry_failed=args.retry_failed,
+                                          progress=progress)
         except KeyboardInterrupt:
             bar.close()
             print(f'\ninterrupted: the finished cases are in {out / "cases.jsonl"}; run again to complete',

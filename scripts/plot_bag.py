@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Thesis-style figures (Figs. 80-83, estimated vs true foot forces) and metrics from any run's bag.
 
-    python scripts/plot_bag.py BAG [--out DIR] [--metrics altitude_steps,force_sum] [--settle 2]
+    python scripts/plot_bag.py BAG [--out DIR] [--metrics altitude_steps,force_sum] [--settle 2] [--scene]
+
+``--scene`` writes ``BAG/scene.mcap``: the live view's 3D scene, frames and plot records for
+the bag's time (docs/VIEW.md); open it in Foxglove together with the bag's own ``.mcap``.
 """
 from __future__ import annotations
 
@@ -18,7 +21,13 @@ def main() -> int:
     ap.add_argument('--out', type=pathlib.Path)
     ap.add_argument('--metrics', default='', help=f'comma-separated, of: {", ".join(A.METRICS)}')
     ap.add_argument('--settle', type=float, default=2.0)
+    ap.add_argument('--scene', action='store_true', help='write BAG/scene.mcap for Foxglove (the live view\'s scene)')
     args = ap.parse_args()
+    if args.scene:
+        from mecant_bringup.scene import scene_from_bag
+        from mecant_config import params as P
+        n = scene_from_bag(args.bag, args.bag / 'scene.mcap', P.load())
+        print(f'{args.bag / "scene.mcap"}: {n} scenes')
     s = A.read_bag(args.bag)
     print(f'{args.bag}: {sum(s.topics.values())} messages on {len(s.topics)} topics, '
           f'{s.t[-1] - s.t[0] if len(s.t) else 0:.1f} s of truth')

@@ -2,7 +2,7 @@
 """Run a closed-loop MECANT I scenario: simulator, six leg controllers, body controller (the main job).
 
     python scripts/run_scenario.py NAME [--duration S] [--bag DIR] [--gui] [--processes [--controllers-via CMD]]
-                                        [--seed N] [--realtime]
+                                        [--seed N] [--realtime] [--view [HOST:]PORT]
                                         [--set body_control.altitude_damping=3000 ...]
 
 Runs the named run of ``packages/mecant_bringup/runs/`` (or a path to your
@@ -10,7 +10,9 @@ own run file) to its end with a progress bar, records every topic to a
 rosbag2 bag (MCAP), prints the run's metrics from the bag and writes the
 thesis-style PNG plots next to it. In one process by default (faster than
 real time, in lockstep); ``--processes`` starts one OS process per node.
-``--list`` shows the runs; ``--set NAME=VALUE`` overrides a parameter of
+``--view 8765`` serves the live Foxglove view while it runs
+(docs/VIEW.md; with ``--realtime`` to watch at the machine's pace). ``--list`` shows the
+runs; ``--set NAME=VALUE`` overrides a parameter of
 ``mecant1.yaml`` for this run (VALUE in YAML: ``0.5``, ``[1, 2, 3]``).
 """
 from __future__ import annotations
@@ -25,6 +27,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup.graph import record_run
 from mecant_bringup.processes import record_processes
 from mecant_bringup.runs import RunError, available_runs, load_run
+from mecant_bringup.view import address
 from mecant_config import params as P
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -45,7 +48,7 @@ def play(run, args, bag: pathlib.Path) -> tuple[float, str]:
     record = record_processes if args.processes else record_run
     wall, log, digest = record(run, bag, args.duration, seed=args.seed, gui=args.gui, overrides=args.set,
                                real_time_factor=1.0 if args.realtime else 0.0,
-                               progress=lambda t: progress(t, args.duration), **kw)
+                               progress=lambda t: progress(t, args.duration), view=args.view, **kw)
     for line in log:
         print(f'  {line}')
     return wall, digest
@@ -63,6 +66,8 @@ def main() -> int:
                          'their command lines as given with this environment (another host: "ip netns exec robot")')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--realtime', action='store_true', help='pace the simulation to wall time')
+    ap.add_argument('--view', type=address, metavar='[HOST:]PORT',
+                    help='serve the live Foxglove view (localhost unless HOST, e.g. 0.0.0.0:8765)')
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
                     help='override a machine parameter for this run (repeatable)')
     ap.add_argument('--list', action='store_true', help='list the runs and exit')

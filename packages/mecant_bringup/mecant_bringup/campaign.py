@@ -279,13 +279,19 @@ def code_version() -> str:
 
 
 def run_campaign(c: Campaign, out: pathlib.Path, executor: Executor, *, limit: int | None = None,
-                 progress: Callable[[int, int], Any] | None = None) -> tuple[int, int]:
+                 retry_failed: bool = False, progress: Callable[[int, int], Any] | None = None) -> tuple[int, int]:
     """Run the cases of ``c`` missing from ``out/cases.jsonl`` on ``executor``, appending each row as it
-    finishes. ``limit``: at most this many new cases. ``progress(done, total)`` after each.
+    finishes. ``limit``: at most this many new cases; ``retry_failed``: the cases that raised count as
+    missing (their rows are dropped). ``progress(done, total)`` after each.
     Returns (cases run now, cases found done)."""
     out.mkdir(parents=True, exist_ok=True)
     path = out / 'cases.jsonl'
     done = read_rows(path)
+    if retry_failed and any(r['error'] for r in done.values()):
+        done = {k: r for k, r in done.items() if not r['error']}
+        tmp = path.with_suffix('.tmp')
+        tmp.write_text(''.join(json.dumps(r, sort_keys=True) + '\n' for r in done.values()))
+        tmp.replace(path)
     todo = [k for k in expand(c) if k.key not in done]
     if limit is not None:
         todo = todo[:limit]

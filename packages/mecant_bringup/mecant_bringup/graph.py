@@ -140,18 +140,25 @@ class MachineGraph:
 
 def record_run(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
                overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
-               progress: Callable[[float], None] | None = None) -> tuple[float, list[str], str]:
+               progress: Callable[[float], None] | None = None,
+               view: tuple[str, int] | None = None) -> tuple[float, list[str], str]:
     """Play ``run`` (a :class:`mecant_bringup.runs.Run`) on a fresh in-process graph, recording ``bag``
-    (None: no bag).
+    (None: no bag); with ``view`` (host, port) the live view's bridge serves it (:mod:`mecant_bringup.view`).
 
     Returns (wall seconds, the driver's log of service answers, the truth digest).
     """
     from .recorder import BagRecorder
     with MachineGraph(seed=seed, gui=gui, overrides=overrides, run=run) as g:
         recorder = BagRecorder(g.helper('recorder'), bag) if bag is not None else None
+        bridge = None
+        if view is not None:
+            from .view import start_view
+            bridge = start_view(g.helper('view'), P.load(overrides=overrides), run.scenario, view)
         try:
             wall = g.run(duration or run.duration, real_time_factor, on_tick=progress, tick_period=0.05)
         finally:
             if recorder is not None:
                 recorder.close()
+            if bridge is not None:
+                bridge.close()
         return wall, g.driver.log, g.digest.hexdigest(to_ns(duration or run.duration))

@@ -15,7 +15,7 @@ import time
 
 import yaml
 
-__all__ = ['JsDevice', 'Keyboard', 'Script', 'decode_js_events']
+__all__ = ['JsDevice', 'Keyboard', 'Script', 'Radio', 'decode_js_events']
 
 JS_EVENT = struct.Struct('<IhBB')    # time [ms], value, type, number (linux/joystick.h)
 JS_BUTTON, JS_AXIS, JS_INIT = 0x01, 0x02, 0x80
@@ -75,23 +75,31 @@ class JsDevice:
 
 
 class Keyboard:
-    """Keys to axes: w/s forward, a/d left/right, q/e yaw, space toggles the enable (dead-man) button.
+    """Keys to axes: w/s forward, a/d left/right, q/e yaw, space toggles the enable (dead-man) button;
+    1-4 press the radio's mode buttons (stand, motion, utility, walk), + and - its altitude buttons.
 
     ``feed(char)`` with each key press; an axis returns to zero ``hold``
-    seconds after its last key press (terminals give no key-up events).
+    seconds after its last key press (terminals give no key-up events); a
+    button key holds its button for one :meth:`read`.
     """
 
     KEYS = {'w': (1, 1.0), 's': (1, -1.0), 'a': (0, 1.0), 'd': (0, -1.0), 'q': (3, 1.0), 'e': (3, -1.0)}
+    HELP = ('w/s forward/back, a/d left/right, q/e turn (each press a half step; released after 0.3 s), '
+            'space dead-man on/off, 1 stand, 2 motion, 3 utility, 4 walk, +/- altitude, Ctrl-C quits')
 
-    def __init__(self, hold: float = 0.3, step: float = 0.5):
+    def __init__(self, hold: float = 0.3, step: float = 0.5, buttons: dict[str, int] | None = None):
         self.hold, self.step = hold, step
         self.axes, self.buttons = [0.0] * N_AXES, [0] * N_BUTTONS
         self.pressed: dict[int, float] = {}
+        self.button_keys = buttons or {'1': 0, '2': 1, '3': 2, '4': 3, '+': 5, '=': 5, '-': 6}
+        self._pulse: set[int] = set()
 
     def feed(self, ch: str, now: float | None = None):
         now = time.monotonic() if now is None else now
         if ch == ' ':
             self.buttons[4] ^= 1
+        elif ch in self.button_keys:
+            self._pulse.add(self.button_keys[ch])
         elif ch in self.KEYS:
             axis, sign = self.KEYS[ch]
             self.axes[axis] = max(-1.0, min(1.0, self.axes[axis] + sign * self.step))
@@ -103,7 +111,11 @@ class Keyboard:
             if now - t > self.hold:
                 self.axes[axis] = 0.0
                 del self.pressed[axis]
-        return list(self.axes), list(self.buttons)
+        buttons = list(self.buttons)
+        for b in self._pulse:
+            buttons[b] = 1
+        self._pulse.clear()
+        return list(self.axes), buttons
 
 
 class Script:
@@ -130,3 +142,23 @@ class Script:
         if current is None:
             return None
         return [float(a) for a in current['axes']], [int(b) for b in current['buttons']]
+
+
+class Radio:
+    """The operator's radio: joystick buttons that ask for a body mode or an altitude step
+    (``operator.*`` parameters). :meth:`update` with each ``buttons`` state gives the requests of
+    the buttons pressed since the last state: ``('mode', name)`` or ``('altitude', +-step)``."""
+
+    MODES = ('stand', 'motion', 'utility', 'walk')
+
+    def __init__(self, p: dict):
+        self.map = {p[f'operator.{m}_button']: ('mode', m) for m in self.MODES}
+        step = p['operator.altitude_step']
+        self.map[p['operator.altitude_up_button']] = ('altitude', step)
+        self.map[p['operator.altitude_down_button']] = ('altitude', -step)
+        self._last: list[int] = []
+
+    def update(self, buttons: list[int]) -> list[tuple[str, object]]:
+        last, self._last = self._last, list(buttons)
+        return [self.map[b] for b in sorted(self.map) if b < len(buttons) and buttons[b]
+                and not (b < len(last) and last[b])]

@@ -86,10 +86,11 @@ def stop_graph(procs: dict[str, subprocess.Popen]) -> None:
 def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, gui: bool = False,
                      overrides: dict[str, object] | None = None, real_time_factor: float = 0.0,
                      progress: Callable[[float], None] | None = None,
-                     controllers_via: list[str] | None = None) -> tuple[float, list[str], str]:
+                     controllers_via: list[str] | None = None,
+                     view: tuple[str, int] | None = None) -> tuple[float, list[str], str]:
     """Play ``run`` on the graph as one OS process per node; this process drives, records ``bag``
-    (None: no bag) and hashes the truth. Returns (wall seconds, the driver's log, the truth digest).
-    ``controllers_via``: see :func:`start_graph`."""
+    (None: no bag), hashes the truth and, with ``view`` (host, port), serves the live view.
+    Returns (wall seconds, the driver's log, the truth digest). ``controllers_via``: see :func:`start_graph`."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -110,6 +111,10 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     driver = RunDriver(node, run, P.load(overrides=overrides))
     digest = listen(node)
     recorder = BagRecorder(node, bag) if bag is not None else None
+    bridge = None
+    if view is not None:
+        from .view import start_view
+        bridge = start_view(node, P.load(overrides=overrides), run.scenario, view)
     start = time.monotonic()
     try:
         while driver.t < duration and procs['sim'].poll() is None:
@@ -123,6 +128,8 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
         wall = time.monotonic() - start
         if recorder is not None:
             recorder.close()
+        if bridge is not None:
+            bridge.close()
         stop_graph(procs)
         node.destroy_node()
         ex.shutdown()

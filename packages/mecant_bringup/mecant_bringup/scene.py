@@ -33,7 +33,7 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
 
 from mecant_config import kinematics as K
 
-__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy']
+__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'scene_from_bag', 'update_from', 'view_channels']
 
 FORCE_SCALE = 1.0 / 5000.0     # [m/N] arrow length per newton
 LOADED = 500.0                 # [N] a foot carrying this or more counts in the slip ratio (analysis.LOADED)
@@ -41,6 +41,29 @@ GREEN, ORANGE, RED, GREY, BLUE = (0.2, 0.75, 0.3, 1.0), (1.0, 0.6, 0.1, 1.0), (0
     (0.6, 0.6, 0.6, 0.8), (0.2, 0.4, 0.9, 0.35)
 PATCH_COLOURS = {'soil': (0.45, 0.3, 0.15, 0.8), 'slippery': (0.6, 0.85, 1.0, 0.8), 'hole': (0.1, 0.1, 0.1, 0.8),
                  'support': (0.7, 0.7, 0.2, 0.9)}
+
+
+_NUMBER = {'type': ['number', 'null']}
+_FOOT = {'type': 'object', 'properties': {'normal': _NUMBER, 'normal_ordered': _NUMBER, 'tangential': _NUMBER,
+                                          'slip_ratio': _NUMBER, 'supporting': {'type': 'boolean'}}}
+PLOT_SCHEMAS = {
+    '/view/attitude': ('mecant_view.Attitude', {'type': 'object', 'properties': {k: _NUMBER for k in (
+        'roll', 'pitch', 'roll_estimate', 'pitch_estimate', 'roll_reference', 'pitch_reference', 'altitude',
+        'altitude_estimate', 'altitude_reference')}}),
+    '/view/feet': ('mecant_view.Feet', {'type': 'object', 'properties': {f'leg_{i}': _FOOT for i in range(1, 7)}}),
+}
+
+
+def view_channels(ctx) -> tuple:
+    """The scene's channels on a foxglove ``Context``: (/scene, /tf, {plot topic: channel})."""
+    import json
+
+    from foxglove import Channel, Schema
+    from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
+    plots = {t: Channel(t, message_encoding='json', context=ctx,
+                        schema=Schema(name=name, encoding='jsonschema', data=json.dumps(schema).encode()))
+             for t, (name, schema) in PLOT_SCHEMAS.items()}
+    return SceneUpdateChannel('/scene', context=ctx), FrameTransformsChannel('/tf', context=ctx), plots
 
 
 def _ts(ns: int) -> Timestamp:
@@ -291,3 +314,71 @@ class MachineView:
                                                                       and not math.isfinite(v) else v))
                            for k, v in d.items()}
         return {'/view/attitude': clean(attitude), '/view/feet': clean(feet)}
+
+
+def scene_from_bag(bag, out, p: dict, period: float = 0.1) -> int:
+    """Write the live view's ``/scene``, ``/tf``, ``/view/attitude`` and ``/view/feet`` for a recorded
+    bag into the MCAP file ``out`` (open it in Foxglove beside the bag), every ``period`` s of its
+    time; the terrain is the scenario the simulator's diagnostics name. Returns the scenes written."""
+    import json
+    import pathlib
+
+    import foxglove
+    from rosbags.rosbag2 import Reader
+
+    from mecant_sim.scenario import ScenarioError, load_scenario
+
+    from .bagtypes import typestore
+    store = typestore()
+    view = MachineView(p)
+    ctx = foxglove.Context()
+    out = pathlib.Path(out)
+    if out.exists():
+        out.unlink()
+    written, next_t, terrain_due = 0, None, True
+    with foxglove.open_mcap(str(out), context=ctx):
+        scene_ch, tf_ch, plot_ch = view_channels(ctx)
+        with Reader(pathlib.Path(bag)) as reader:
+            wanted = [c for c in reader.connections if c.topic in _BAG_TOPICS or c.topic in _LEG_TOPICS]
+            for conn, stamp, raw in reader.messages(connections=wanted):
+                topic = conn.topic
+                if topic == '/diagnostics' and view.terrain is None:
+                    m = store.deserialize_cdr(raw, conn.msgtype)
+                    for st in m.status:
+                        for kv in st.values:
+                            if kv.key == 'scenario':
+                                try:
+                                    view.terrain = load_scenario(kv.value).terrain
+                                except ScenarioError:
+                                    pass
+                    continue
+                m = store.deserialize_cdr(raw, conn.msgtype)
+                update_from(view, topic, m)
+                next_t = stamp if next_t is None else next_t
+                if stamp >= next_t and view.heard_truth:
+                    scene_ch.log(view.scene(stamp, terrain=terrain_due and view.terrain is not None), log_time=stamp)
+                    terrain_due = terrain_due and view.terrain is None
+                    tf_ch.log(view.frames(stamp), log_time=stamp)
+                    for t, record in view.plots().items():
+                        plot_ch[t].log(json.dumps(record), log_time=stamp)
+                    written += 1
+                    next_t = stamp + int(period * 1e9)
+    return written
+
+
+_BAG_TOPICS = {'/sim/truth/odom', '/body/state', '/diagnostics'}
+_LEG_TOPICS = {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
+
+
+def update_from(view: MachineView, topic: str, m) -> None:
+    """One message of the scene's topics into ``view`` (the live bridge and the bag writer alike)."""
+    if topic == '/sim/truth/odom':
+        q, pos = m.pose.pose.orientation, m.pose.pose.position
+        view.truth((pos.x, pos.y, pos.z), (q.x, q.y, q.z, q.w))
+    elif topic == '/body/state':
+        view.body_state(m.mode, m.support_legs, m.altitude, m.altitude_reference, m.roll, m.pitch)
+    elif topic.endswith('/state'):
+        f, p = m.foot_force, m.foot_position
+        view.leg_state(int(m.leg_id), m.joint_position, (p.x, p.y, p.z), (f.x, f.y, f.z), m.contact, m.fault)
+    elif topic.endswith('/command'):
+        view.leg_command(int(topic.split('/')[1].split('_')[1]), (m.force.x, m.force.y, m.force.z))

@@ -31,7 +31,6 @@ import time
 
 import foxglove
 from foxglove import Channel, Schema
-from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
 from rclpy.clock import Clock, ClockType
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -39,9 +38,9 @@ from rclpy.serialization import deserialize_message
 
 from .bagtypes import typestore
 from .recorder import get_message
-from .scene import MachineView
+from .scene import MachineView, update_from, view_channels
 
-__all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS']
+__all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS', 'start_view', 'address']
 
 SCENE_TOPICS = ('/scene', '/tf', '/view/attitude', '/view/feet')
 _STATE = {'/sim/truth/odom', '/body/state'} | {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
@@ -60,10 +59,7 @@ class ViewBridge:
         self.store = typestore()
         self.channels: dict[str, Channel] = {}
         self._subs = {}
-        self.scene_channel = SceneUpdateChannel('/scene', context=self.ctx)
-        self.tf_channel = FrameTransformsChannel('/tf', context=self.ctx)
-        self.plot_channels = {t: Channel(t, message_encoding='json', context=self.ctx,
-                                         schema={'type': 'object'}) for t in ('/view/attitude', '/view/feet')}
+        self.scene_channel, self.tf_channel, self.plot_channels = view_channels(self.ctx)
         self._terrain_sent = 0.0
         self.forwarded = 0
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -110,21 +106,7 @@ class ViewBridge:
             ch.log(bytes(raw), log_time=self._now())
             self.forwarded += 1
         if topic in _STATE and self.watched:
-            self._update(topic, deserialize_message(raw, cls))
-
-    def _update(self, topic: str, m) -> None:
-        v = self.view
-        if topic == '/sim/truth/odom':
-            q = m.pose.pose.orientation
-            pos = m.pose.pose.position
-            v.truth((pos.x, pos.y, pos.z), (q.x, q.y, q.z, q.w))
-        elif topic == '/body/state':
-            v.body_state(m.mode, m.support_legs, m.altitude, m.altitude_reference, m.roll, m.pitch)
-        elif topic.endswith('/state'):
-            f, p = m.foot_force, m.foot_position
-            v.leg_state(m.leg_id, m.joint_position, (p.x, p.y, p.z), (f.x, f.y, f.z), m.contact, m.fault)
-        else:
-            v.leg_command(int(topic.split('/')[1].split('_')[1]), (m.force.x, m.force.y, m.force.z))
+            update_from(self.view, topic, deserialize_message(raw, cls))
 
     def publish_scene(self) -> None:
         if not self.watched:
@@ -137,6 +119,24 @@ class ViewBridge:
         self.tf_channel.log(self.view.frames(now), log_time=now)
         for topic, record in self.view.plots().items():
             self.plot_channels[topic].log(json.dumps(record), log_time=now)
+
+
+def address(text: str) -> tuple[str, int]:
+    """``PORT`` or ``HOST:PORT`` -> (host, port); localhost by default."""
+    host, _, port = text.rpartition(':')
+    if not port.isdigit() or not 0 <= int(port) < 65536:
+        raise ValueError(f'{text!r}: PORT or HOST:PORT, port 0-65535')
+    return host or '127.0.0.1', int(port)
+
+
+def start_view(node, p: dict, scenario: str, where: tuple[str, int]) -> ViewBridge:
+    """A bridge on ``node`` for a run of ``scenario`` (its terrain drawn), listening on ``address``
+    (host, port); says where to connect."""
+    from mecant_sim.scenario import load_scenario
+    bridge = ViewBridge(node, p, host=where[0], port=where[1], terrain=load_scenario(scenario).terrain)
+    node.get_logger().info(f'live view: open Foxglove, connect to ws://{where[0]}:{bridge.port} '
+                           f'(layout docs/foxglove/mecant.json)')
+    return bridge
 
 
 class ViewClient:
@@ -164,7 +164,8 @@ class ViewClient:
     async def _main(self) -> None:
         import websockets
         try:
-            async with websockets.connect(self.url, subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'], max_size=None) as ws:
+            protocols = ['foxglove.sdk.v1', 'foxglove.websocket.v1']
+            async with websockets.connect(self.url, subprotocols=protocols, max_size=None) as ws:
                 next_id = 1
                 while not self._stop.is_set():
                     try:

@@ -233,6 +233,16 @@
       mu: 0.5                      # [-] friction coefficient of the QP friction pyramid. est.: forest soil
       min_normal_force: 200.0      # [N] unilateral support minimum
       stability_min_margin: 0.10   # [m] below this margin the gait should change the support set
+    operator:
+      # The operator's radio (scripts/drive.py): joystick buttons that call the body controller's
+      # services on a press. The enable (dead-man) button and the axes are the body node's joy.* parameters.
+      stand_button: 0
+      motion_button: 1
+      utility_button: 2
+      walk_button: 3
+      altitude_up_button: 5
+      altitude_down_button: 6
+      altitude_step: 0.05          # [m]
     transport:
       # Lockstep transport (mecant_config.timing): what each hop of the graph adds between the instant
       # a message answers (its stamp) and the instant its receiver may use it, applied identically in one
