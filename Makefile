@@ -5,13 +5,16 @@ SCENARIO ?= soft_soil_stand
 ARGS ?=
 PYTEST_ARGS ?=
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo drive test bench clean
 
 setup:
 	@bash tools/setup.sh
 
 demo: setup
 	@source tools/env.sh && python scripts/run_scenario.py $(SCENARIO) $(ARGS)
+
+drive: setup
+	@source tools/env.sh && python scripts/drive.py $(ARGS)
 
 test: setup
 	@source tools/env.sh && ruff check . && python -m pytest -n 2 $(PYTEST_ARGS)

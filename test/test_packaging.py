@@ -11,7 +11,8 @@ PYTHON = ['mecant_config', 'mecant_leg_ctrl', 'mecant_body_ctrl', 'mecant_sim', 
 #: import name -> rosdep key, for what is not a ROS package of the same name
 KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'scipy': 'python3-scipy', 'osqp': 'python3-osqp-pip',
         'numba': 'python3-numba', 'pybullet': 'python3-pybullet-pip', 'rosbags': 'python3-rosbags-pip',
-        'matplotlib': 'python3-matplotlib', 'pytest': 'python3-pytest', 'zstandard': 'python3-zstandard'}
+        'matplotlib': 'python3-matplotlib', 'pytest': 'python3-pytest', 'zstandard': 'python3-zstandard',
+        'foxglove': 'python3-foxglove-sdk-pip', 'websockets': 'python3-websockets'}
 NOT_A_DEPENDENCY = {'pybullet_data', 'pybullet_utils'}          # come with pybullet
 
 

@@ -28,6 +28,8 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- *-pip: PyPI only; tools/setup.sh installs the pinned wheels of requirements.txt -->
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
+  <exec_depend>python3-websockets</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

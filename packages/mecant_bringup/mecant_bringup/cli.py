@@ -74,20 +74,43 @@ def _request(args):
 
 def call(node, srv_type, name: str, request, timeout: float = 5.0) -> tuple[bool, str]:
     """Call a service from ``node`` (spun here): (success, message)."""
-    import rclpy
     client = node.create_client(srv_type, name)
     try:
         if not client.wait_for_service(timeout_sec=timeout):
             return False, f'no {name} service on domain {node.context.get_domain_id()} within {timeout:g} s ' \
                           f'(is the graph running? same ROS_DOMAIN_ID?)'
         future = client.call_async(request)
-        rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+        _executor(node).spin_until_future_complete(future, timeout_sec=timeout)
         if not future.done():
             return False, f'{name}: no answer within {timeout:g} s'
         r = future.result()
         return bool(r.success), r.message
     finally:
         node.destroy_client(client)
+
+
+def _executor(node):
+    """A single-threaded executor of ``node``'s own context (rclpy's global one has the default context)."""
+    from rclpy.executors import SingleThreadedExecutor
+    ex = getattr(node, '_cli_executor', None)
+    if ex is None:
+        ex = node._cli_executor = SingleThreadedExecutor(context=node.context)
+        ex.add_node(node)
+    return ex
+
+
+def _discover(node, timeout: float) -> list[tuple[str, list[str]]]:
+    """The graph's topics, once discovery has settled (no new topic for 0.5 s) or ``timeout`` passed."""
+    own = {'/parameter_events', '/rosout'}
+    end, seen, changed = time.monotonic() + timeout, set(), time.monotonic()
+    while time.monotonic() < end:
+        _executor(node).spin_once(timeout_sec=0.1)
+        now = {t for t, _ in node.get_topic_names_and_types()}
+        if now != seen:
+            seen, changed = now, time.monotonic()
+        elif seen - own and time.monotonic() - changed > 0.5:
+            break
+    return sorted(node.get_topic_names_and_types())
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -142,12 +165,10 @@ def main(argv=None) -> int:
     node = Node(f'mecant_cli_{os.getpid()}', context=context)
     try:
         if args.command == 'topics':
-            end = time.monotonic() + min(args.timeout, 1.5)     # discovery
-            while time.monotonic() < end:
-                rclpy.spin_once(node, timeout_sec=0.1)
-            for topic, types in sorted(node.get_topic_names_and_types()):
+            topics = _discover(node, args.timeout)
+            for topic, types in topics:
                 print(f'{topic}  [{", ".join(types)}]')
-            return 0
+            return 0 if topics else 1
         if args.command == 'echo':
             return _echo(node, args)
         ok, message = call(node, *_request(args), timeout=args.timeout)
@@ -159,14 +180,13 @@ def main(argv=None) -> int:
 
 
 def _echo(node, args) -> int:
-    import rclpy
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from .recorder import get_message
     topic = args.topic if args.topic.startswith('/') else '/' + args.topic
     end = time.monotonic() + args.timeout
     types = {}
     while time.monotonic() < end and topic not in types:
-        rclpy.spin_once(node, timeout_sec=0.1)
+        _executor(node).spin_once(timeout_sec=0.1)
         types = dict(node.get_topic_names_and_types())
     if topic not in types:
         print(f'echo: no topic {topic} within {args.timeout:g} s', file=sys.stderr)
@@ -175,7 +195,7 @@ def _echo(node, args) -> int:
     node.create_subscription(get_message(types[topic][0]), topic, got.append,
                              QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
     while len(got) < args.count and time.monotonic() < end + args.timeout:
-        rclpy.spin_once(node, timeout_sec=0.1)
+        _executor(node).spin_once(timeout_sec=0.1)
     for m in got[:args.count]:
         print(describe_message(m) + '\n---')
     return 0 if len(got) >= args.count else 1

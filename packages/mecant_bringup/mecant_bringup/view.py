@@ -61,7 +61,8 @@ class ViewBridge:
         self._subs = {}
         self.scene_channel, self.tf_channel, self.plot_channels = view_channels(self.ctx)
         self._terrain_sent = 0.0
-        self.forwarded = 0
+        self.forwarded = 0          # messages handed to a viewer
+        self.scenes = 0             # scenes built
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         node.create_timer(1.0, self.scan, clock=steady)
         node.create_timer(1.0 / rate, self.publish_scene, clock=steady)
@@ -116,6 +117,7 @@ class ViewBridge:
         if terrain:
             self._terrain_sent = time.monotonic()
         self.scene_channel.log(self.view.scene(now, terrain=terrain), log_time=now)
+        self.scenes += 1
         self.tf_channel.log(self.view.frames(now), log_time=now)
         for topic, record in self.view.plots().items():
             self.plot_channels[topic].log(json.dumps(record), log_time=now)
