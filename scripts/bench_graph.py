@@ -2,6 +2,7 @@
 """Real-time factor, CPU per node and sensor-to-valve latency of the whole graph.
 
     python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--mode both|one|processes] [--busy-core]
+    python scripts/bench_graph.py --view [--seconds 10]
 
 The graph runs in lockstep as fast as it goes, in one process (the CPU of
 each node is the time spent in its callbacks) and with one OS process per
@@ -9,6 +10,11 @@ node (CPU read from /proc); ``--busy-core`` keeps one core busy with a spin
 loop meanwhile, as another job on the machine would. Latency: wall time from
 a sensor sample leaving the simulator to the arrival of the first valve
 command computed after it. The last lines are ``real-time factor, MODE: X``.
+
+``--view``: the cost of the live view (mecant_bringup.view) in the in-process
+graph: its real-time factor without the bridge, with the bridge and no
+viewer, and with one viewer subscribed to every channel (each twice,
+alternating, the better of the two), and the last two against the first.
 """
 from __future__ import annotations
 
@@ -82,6 +88,36 @@ def in_process(args):
     return wall, cpu, lat
 
 
+def view_cost(args) -> dict[str, float]:
+    """Real-time factors of the in-process graph without the view's bridge, with it, with a viewer."""
+    from mecant_bringup.graph import MachineGraph
+    from mecant_bringup.view import ViewBridge, ViewClient
+    from mecant_config import params as P
+    best: dict[str, float] = {}
+    for _ in range(2):
+        for label in ('no bridge', 'bridge, no viewer', 'bridge, one viewer'):
+            with MachineGraph(args.scenario) as g:
+                bridge = client = None
+                if label != 'no bridge':
+                    bridge = ViewBridge(g.helper('view'), P.load(), port=0, terrain=g.sim.sim.terrain)
+                if label == 'bridge, one viewer':
+                    client = ViewClient(f'ws://127.0.0.1:{bridge.port}', None, keep=False)
+                try:
+                    g.spin_for(1.5)                      # discovery, the viewer's subscriptions
+                    g.run(1.0)
+                    factor = args.seconds / g.run(args.seconds)
+                finally:
+                    if client is not None:
+                        client.close()
+                        print(f'  viewer received {sum(client.counts.values())} messages on {len(client.counts)} '
+                              f'channels' + (f' ({client.error})' if client.error else ''))
+                    if bridge is not None:
+                        bridge.close()
+            best[label] = max(best.get(label, 0.0), factor)
+            print(f'  {label}: real-time factor {factor:.2f}')
+    return best
+
+
 def proc_cpu(pid: int) -> float:
     with open(f'/proc/{pid}/stat') as f:
         fields = f.read().rsplit(')', 1)[1].split()
@@ -149,7 +185,15 @@ def main():
     ap.add_argument('--scenario', default='flat')
     ap.add_argument('--mode', choices=('both', 'one', 'processes'), default='both')
     ap.add_argument('--busy-core', action='store_true', help='keep one core busy meanwhile')
+    ap.add_argument('--view', action='store_true', help='the live view\'s cost instead (in-process graph)')
     args = ap.parse_args()
+    if args.view:
+        f = view_cost(args)
+        base = f['no bridge']
+        for label in ('bridge, no viewer', 'bridge, one viewer'):
+            print(f'live view, {label}: real-time factor {f[label]:.2f}, {100 * (1 - f[label] / base):+.1f} % '
+                  f'of the graph\'s {base:.2f} without the bridge')
+        return
     hog = subprocess.Popen([sys.executable, '-c', 'while True: pass']) if args.busy_core else None
     factors = {}
     try:

@@ -22,12 +22,15 @@ def main() -> int:
     ap.add_argument('--metrics', default='', help=f'comma-separated, of: {", ".join(A.METRICS)}')
     ap.add_argument('--settle', type=float, default=2.0)
     ap.add_argument('--scene', action='store_true', help='write BAG/scene.mcap for Foxglove (the live view\'s scene)')
+    ap.add_argument('--still', type=float, help='with --scene: the still scene.png at this time [s] (default: the end)')
     args = ap.parse_args()
     if args.scene:
         from mecant_bringup.scene import scene_from_bag
         from mecant_config import params as P
-        n = scene_from_bag(args.bag, args.bag / 'scene.mcap', P.load())
-        print(f'{args.bag / "scene.mcap"}: {n} scenes')
+        out = args.out or args.bag.parent / f'{args.bag.name}_plots'
+        out.mkdir(parents=True, exist_ok=True)
+        n = scene_from_bag(args.bag, args.bag / 'scene.mcap', P.load(), still_at=args.still, still=out / 'scene.png')
+        print(f'{args.bag / "scene.mcap"}: {n} scenes; a still of the scene: {out / "scene.png"}')
     s = A.read_bag(args.bag)
     print(f'{args.bag}: {sum(s.topics.values())} messages on {len(s.topics)} topics, '
           f'{s.t[-1] - s.t[0] if len(s.t) else 0:.1f} s of truth')

@@ -33,7 +33,7 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
 
 from mecant_config import kinematics as K
 
-__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'scene_from_bag', 'update_from', 'view_channels']
+__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'scene_from_bag', 'update_from', 'view_channels', 'render']
 
 FORCE_SCALE = 1.0 / 5000.0     # [m/N] arrow length per newton
 LOADED = 500.0                 # [N] a foot carrying this or more counts in the slip ratio (analysis.LOADED)
@@ -316,10 +316,11 @@ class MachineView:
         return {'/view/attitude': clean(attitude), '/view/feet': clean(feet)}
 
 
-def scene_from_bag(bag, out, p: dict, period: float = 0.1) -> int:
+def scene_from_bag(bag, out, p: dict, period: float = 0.1, still_at: float | None = None, still=None) -> int:
     """Write the live view's ``/scene``, ``/tf``, ``/view/attitude`` and ``/view/feet`` for a recorded
     bag into the MCAP file ``out`` (open it in Foxglove beside the bag), every ``period`` s of its
-    time; the terrain is the scenario the simulator's diagnostics name. Returns the scenes written."""
+    time; the terrain is the scenario the simulator's diagnostics name. With ``still`` (a PNG path)
+    :func:`render` draws the scene at ``still_at`` s (default: the end). Returns the scenes written."""
     import json
     import pathlib
 
@@ -363,6 +364,11 @@ def scene_from_bag(bag, out, p: dict, period: float = 0.1) -> int:
                         plot_ch[t].log(json.dumps(record), log_time=stamp)
                     written += 1
                     next_t = stamp + int(period * 1e9)
+                    if still is not None and still_at is not None and stamp >= still_at * 1e9:
+                        render(view, still, f'{pathlib.Path(bag).name} at {stamp * 1e-9:.1f} s')
+                        still = None
+    if still is not None:
+        render(view, still, f'{pathlib.Path(bag).name}, end')
     return written
 
 
@@ -382,3 +388,44 @@ def update_from(view: MachineView, topic: str, m) -> None:
         view.leg_state(int(m.leg_id), m.joint_position, (p.x, p.y, p.z), (f.x, f.y, f.z), m.contact, m.fault)
     elif topic.endswith('/command'):
         view.leg_command(int(topic.split('/')[1].split('_')[1]), (m.force.x, m.force.y, m.force.z))
+
+
+def render(view: MachineView, path, title: str = '') -> None:
+    """A still of the scene's machine entities (body, legs, foot forces, support polygon, centre of
+    gravity) from above and from the side, body frame, drawn with matplotlib: what the 3D panel
+    shows, for documents."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={'width_ratios': [1.1, 1.4]})
+    h = view.size / 2
+    for ax, (a, b), name in ((axes[0], (0, 1), 'from above'), (axes[1], (0, 2), 'from the side (y = 0 plane)')):
+        ax.add_patch(plt.Rectangle((-h[a], -h[b]), 2 * h[a], 2 * h[b], fill=False, color='0.4'))
+        feet = np.array([view.legs[i].foot for i in view.support if np.all(np.isfinite(view.legs[i].foot))])
+        if a == 0 and b == 1 and len(feet) >= 3:
+            c = feet[:, :2].mean(axis=0)
+            loop = feet[np.argsort(np.arctan2(feet[:, 1] - c[1], feet[:, 0] - c[0]))]
+            ax.plot(*np.vstack([loop, loop[:1]])[:, :2].T, color=GREEN[:3], lw=1.2, ls='--', label='support polygon')
+            ax.plot(view.cg[0], view.cg[1], 'o', color=RED[:3], label='centre of gravity')
+        for i in range(1, 7):
+            pts = view.leg_points(i)
+            if pts is None:
+                continue
+            v = view.legs[i]
+            colour = RED if v.fault else GREEN if i in view.support else ORANGE
+            ax.plot(pts[:, a], pts[:, b], color=colour[:3], lw=2.5, alpha=0.8)
+            ax.annotate(str(i), (pts[-1, a], pts[-1, b]), textcoords='offset points', xytext=(4, 4), fontsize=8)
+            if np.linalg.norm(v.force) > 50.0:
+                f = v.force * FORCE_SCALE
+                ax.arrow(v.foot[a], v.foot[b], f[a], f[b], color=BLUE[:3], width=0.015, length_includes_head=True,
+                         zorder=3, alpha=0.85)
+        ax.set_aspect('equal')
+        ax.set_xlabel('x [m]')
+        ax.set_ylabel('y [m]' if b == 1 else 'z [m]')
+        ax.set_title(name, fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc='lower left')
+    fig.suptitle(title + ': legs green supporting, orange in the air; foot forces blue, 1 m per 5 kN', fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
