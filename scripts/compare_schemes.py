@@ -13,8 +13,8 @@ on the in-process graph, records a bag and computes the walking figures of
 baseline) and PNGs: attitude traces, gait diagram, foot trajectories and the
 force distribution over a stride. With several ``--seeds`` the table and the
 plots are the first seed's, and a second table gives figures' range and
-median over the seeds: the in-process graph is not repeatable, and a single
-run's maximum (the slip ratio above all) is weak evidence.
+median over the seeds. For many seeds, terrains and parameter sets, without
+bags and plots, use a campaign (``scripts/campaign.py campaigns/schemes.yaml``).
 """
 from __future__ import annotations
 

@@ -8,19 +8,24 @@
 Default axes follow the body controller (``joy.axis_vx`` 1, ``joy.axis_vy``
 0, ``joy.axis_wz`` 3, ``joy.enable_button`` 4); remap there. With no
 source of input nothing is published, which the body controller treats as
-the dead-man released after 0.5 s. Add ``--ros-args -p use_sim_time:=true``
-to stamp and time a script by the simulator's clock.
+the dead-man released (``body_control.joy_timeout``). The radio's buttons
+(``operator.*``: 0-3 stand/motion/utility/walk, 5/6 altitude up/down; keys
+1-4, +/-) call the body controller's services. A script runs on wall time;
+``scripts/drive.py`` starts a graph and drives it in one command.
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
+import time
 
 import rclpy
 from rclpy.node import Node
-from sensor_msgs.msg import Joy
 
 from mecant_bringup.joy import JsDevice, Keyboard, Script
+from mecant_bringup.teleop import Teleop, keyboard_reader
+from mecant_config import params as P
 
 
 def main() -> int:
@@ -33,51 +38,28 @@ def main() -> int:
     args, ros_args = ap.parse_known_args()
     rclpy.init(args=[sys.argv[0], *ros_args])
     node = Node('teleop_joy')
-    pub = node.create_publisher(Joy, 'joy', 10)
-    log = node.get_logger().info
-    start = node.get_clock().now().nanoseconds * 1e-9
-    term = None
     if args.device:
-        source = JsDevice(args.device, log)
-        read = source.read
+        reader = contextlib.nullcontext(JsDevice(args.device, node.get_logger().info).read)
     elif args.keyboard:
-        import termios
-        import tty
-        source = Keyboard()
-        term = termios.tcgetattr(sys.stdin)
-        tty.setcbreak(sys.stdin.fileno())
-        log('keyboard: w/s forward/back, a/d left/right, q/e turn, space toggles enable, Ctrl-C quits')
-
-        def read():
-            import select
-            while select.select([sys.stdin], [], [], 0)[0]:
-                source.feed(sys.stdin.read(1))
-            return source.read()
+        keyboard = Keyboard()
+        node.get_logger().info(f'keyboard: {keyboard.HELP}')
+        reader = keyboard_reader(keyboard)
     else:
-        source = Script.load(args.script)
+        script, start = Script.load(args.script), time.monotonic()
 
         def read():
-            t = node.get_clock().now().nanoseconds * 1e-9 - start
-            if t > source.end + 1.0:
+            t = time.monotonic() - start
+            if t > script.end + 1.0:
                 raise SystemExit(0)
-            return source.read(t)
-
-    def tick():
-        state = read()
-        if state is None:
-            return
-        m = Joy(axes=state[0], buttons=state[1])
-        m.header.stamp = node.get_clock().now().to_msg()
-        pub.publish(m)
-    node.create_timer(1.0 / args.rate, tick)
+            return script.read(t)
+        reader = contextlib.nullcontext(read)
     try:
-        rclpy.spin(node)
+        with reader as read:
+            Teleop(node, read, P.load(), rate=args.rate)
+            rclpy.spin(node)
     except (KeyboardInterrupt, SystemExit):
         pass
     finally:
-        if term is not None:
-            import termios
-            termios.tcsetattr(sys.stdin, termios.TCSADRAIN, term)
         node.destroy_node()
         rclpy.try_shutdown()
     return 0
