@@ -7,7 +7,8 @@
 Every case runs on the offline runner, whose truth is bit for bit the graph's
 (``scripts/check_repeatable.py``). Finished cases are appended to
 ``OUT/cases.jsonl``; run the same command again after an interruption and
-only the missing cases run. Locally the cases go to a process pool of
+only the missing cases run (Ctrl-C or SIGTERM stop the workers at once; the
+cases they were running run again next time). Locally the cases go to a process pool of
 ``--workers`` (default: the cores); with ``--scheduler`` to a Dask
 distributed cluster (docs/CAMPAIGNS.md). Writes ``cases.csv``,
 ``summary.csv``, ``summary.md`` and ``plots/*.png`` to OUT.
@@ -18,11 +19,16 @@ import argparse
 import multiprocessing
 import os
 import pathlib
+import signal
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
 from mecant_bringup.campaign import CampaignError, expand, load_campaign, run_campaign, write_table
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
 
 
 def main(argv=None) -> int:
@@ -56,16 +62,20 @@ def main(argv=None) -> int:
             executor = client.get_executor(pure=False)
         else:
             executor = ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context('spawn'))
+        signal.signal(signal.SIGTERM, _interrupt)
         try:
-            with executor:
-                ran, found = run_campaign(c, out, executor, limit=args.limit, retry_failed=args.retry_failed,
-                                          progress=progress)
+            ran, found = run_campaign(c, out, executor, limit=args.limit, retry_failed=args.retry_failed,
+                                      progress=progress)
         except KeyboardInterrupt:
             bar.close()
+            executor.shutdown(wait=False, cancel_futures=True)
+            for child in multiprocessing.active_children():     # the pool's workers, mid-case
+                child.terminate()
             print(f'\ninterrupted: the finished cases are in {out / "cases.jsonl"}; run again to complete',
                   file=sys.stderr)
             return 130
         finally:
+            executor.shutdown(wait=True, cancel_futures=True)
             if args.scheduler:
                 client.close()
         bar.close()

@@ -1,0 +1,168 @@
+"""The posture loops identified on the standing machine: frequency responses, loop gains, margins.
+
+The body controller's posture loops (:class:`mecant_body_ctrl.posture.Posture`)
+close on one correction wrench. :func:`identify` runs the offline machine
+standing, adds a stepped sine ``d`` to one axis of that correction (the
+altitude force along the path-frame vertical, or the roll or pitch torque)
+and records, every body cycle, what the loop sees: the controlled variable
+``y`` (the altitude over the feet, or the filtered roll or pitch), the
+measured rate (the altitude's finite difference as the damping takes it, or
+the gyro) and the feedback part ``fb`` of the correction. With ``u = fb + d``
+the plant's frequency responses are ``P_y = Y / U`` and ``P_rate = R / U``
+and the loop gain as it runs is ``L = -FB / U`` (every term, the thesis's
+rules included), each from the Fourier coefficients at the excitation
+frequency over whole periods after a settling time.
+
+:func:`linear_loop` gives the loop gain of the stiffness and damping terms
+alone for any gains on the identified plant (``L = K P_y + D P_rate``), and
+:func:`margins` the gain and phase margins of a loop gain on its frequency
+grid. So the gains can be chosen on the identified plant and checked in the
+loop. Pure numpy (and the offline runner); no rclpy.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ['AXES', 'Response', 'identify', 'linear_loop', 'margins', 'rate_filter', 'FREQUENCIES']
+
+AXES = ('altitude', 'roll', 'pitch')
+FREQUENCIES = (0.3, 0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0, 5.0, 6.3, 8.0)   # [Hz]
+AMPLITUDE = {'altitude': 600.0, 'roll': 400.0, 'pitch': 800.0}                          # [N, N m]
+
+
+@dataclass
+class Response:
+    """Frequency responses of one loop at ``f`` [Hz] (complex arrays)."""
+
+    axis: str
+    f: np.ndarray
+    p_y: np.ndarray          # controlled variable / total correction
+    p_rate: np.ndarray       # measured rate / total correction
+    loop: np.ndarray         # the loop gain as it ran, -FB / U
+    samples: dict = field(default_factory=dict)
+
+
+def _schedule(freqs) -> list[tuple[float, float, float]]:
+    """(start, measure-from, end) [s, from the start of the excitation] per frequency: settle two
+    periods (at least 1 s), measure four (at least 2 s, whole periods)."""
+    out, t = [], 0.0
+    for f in freqs:
+        period = 1.0 / f
+        settle = period * math.ceil(max(2.0, 1.0 / period))
+        measure = period * math.ceil(max(4.0, 2.0 / period))
+        out.append((t, t + settle, t + settle + measure))
+        t += settle + measure
+    return out
+
+
+def _coefficient(t, x, f) -> complex:
+    """Fourier coefficient of ``x`` at ``f`` over the samples ``t`` (whole periods, uniform steps)."""
+    w = 2.0 * math.pi * f
+    return complex(2.0 / len(t) * np.sum((np.asarray(x) - np.mean(x)) * np.exp(-1j * w * np.asarray(t))))
+
+
+def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FREQUENCIES,
+             amplitude: float | None = None, settle: float = 3.0, seed: int = 0) -> Response:
+    """Stepped-sine identification of one posture loop of the standing machine (offline runner)."""
+    from mecant_config.timing import to_s
+
+    from .offline import OfflineMachine
+    k = AXES.index(axis)
+    amp = AMPLITUDE[axis] if amplitude is None else amplitude
+    m = OfflineMachine(p, 'flat', seed)
+    posture = m.body.posture
+    original = posture.correction
+    plan = _schedule(freqs)
+    start = [None]
+    rec: list[tuple[float, float, float, float, float]] = []      # t, y, rate, fb, d
+    prev = [None]
+
+    def excited(t, dt, support, *, altitude, altitude_ref, roll, pitch, gyro, up):
+        corr = original(t, dt, support, altitude=altitude, altitude_ref=altitude_ref, roll=roll, pitch=pitch,
+                        gyro=gyro, up=up)
+        if start[0] is None:
+            return corr
+        y = (altitude, roll, pitch)[k]
+        if k == 0:
+            rate = 0.0 if prev[0] is None else (altitude - prev[0]) / dt
+            prev[0] = altitude
+            fb = float(corr[:3] @ up)
+        else:
+            rate = float(gyro[k - 1])
+            fb = float(corr[2 + k])
+        te = t - start[0]
+        seg = next((s for s in plan if s[0] <= te < s[2]), None)
+        d = 0.0 if seg is None else amp * math.sin(2.0 * math.pi * freqs[plan.index(seg)] * (te - seg[0]))
+        if k == 0:
+            corr[:3] += d * up
+        else:
+            corr[2 + k] += d
+        rec.append((te, y, rate, fb, d))
+        return corr
+    posture.correction = excited
+    try:
+        m.run(1.0)
+        if legs_lifted:
+            m.body.lift_legs(list(legs_lifted))
+        m.run(settle)
+        start[0] = to_s(m.sim.t_ns)
+        m.run(plan[-1][2] + 0.05)
+    finally:
+        m.close()
+    r = np.array(rec)
+    p_y, p_rate, loop = [], [], []
+    for f, (_, a, b) in zip(freqs, plan):
+        w = (r[:, 0] >= a) & (r[:, 0] < b)
+        t = r[w, 0]
+        Y, R, FB, D = (_coefficient(t, r[w, c], f) for c in (1, 2, 3, 4))
+        U = FB + D
+        p_y.append(Y / U)
+        p_rate.append(R / U)
+        loop.append(-FB / U)
+    return Response(axis, np.asarray(freqs, float), np.array(p_y), np.array(p_rate), np.array(loop),
+                    samples={'t': r[:, 0], 'y': r[:, 1], 'fb': r[:, 3], 'd': r[:, 4]})
+
+
+def rate_filter(f, period: float, weight: float) -> np.ndarray:
+    """Frequency response of the altitude rate's exponential filter ``r += weight (rate - r)``
+    run every ``period`` s (:class:`mecant_body_ctrl.posture.Posture`)."""
+    z = np.exp(1j * 2.0 * np.pi * np.asarray(f, float) * period)
+    return weight / (1.0 - (1.0 - weight) / z)
+
+
+def linear_loop(r: Response, stiffness: float, damping: float, rate: np.ndarray | float = 1.0) -> np.ndarray:
+    """The loop gain of the stiffness and damping terms alone on the identified plant:
+    ``K P_y + D H P_rate`` (the correction is ``-K y - D rate``, the rate through ``H``, e.g.
+    :func:`rate_filter`)."""
+    return stiffness * r.p_y + damping * rate * r.p_rate
+
+
+def margins(f: np.ndarray, loop: np.ndarray) -> dict[str, float]:
+    """Phase margin [deg] at the last gain crossover (|L| falling through 1) and gain margin [dB]
+    where the phase next falls through -180 deg above it, interpolated in log frequency (NaN
+    where the grid has no such crossing). The phase is unwrapped from the lowest frequency,
+    taken there in (-270, 90] deg."""
+    f = np.asarray(f, float)
+    lf, mag = np.log10(f), 20.0 * np.log10(np.abs(loop))
+    phase = np.degrees(np.unwrap(np.angle(loop)))
+    phase -= 360.0 * math.ceil((phase[0] - 90.0) / 360.0)
+    out = {'crossover': math.nan, 'phase_margin': math.nan, 'phase_crossover': math.nan, 'gain_margin': math.nan}
+
+    def at(i, a, x):
+        return x[i] + a * (x[i + 1] - x[i])
+    down = [i for i in range(len(f) - 1) if mag[i] >= 0.0 > mag[i + 1]]
+    first = 0
+    if down:
+        i = down[-1]
+        a = mag[i] / (mag[i] - mag[i + 1])
+        out['crossover'], out['phase_margin'] = 10 ** at(i, a, lf), 180.0 + at(i, a, phase)
+        first = i
+    for j in range(first, len(f) - 1):
+        if phase[j] >= -180.0 > phase[j + 1]:
+            a = (phase[j] + 180.0) / (phase[j] - phase[j + 1])
+            out['phase_crossover'], out['gain_margin'] = 10 ** at(j, a, lf), -at(j, a, mag)
+            break
+    return out

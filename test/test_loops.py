@@ -1,0 +1,54 @@
+"""The posture loops: margins of a known loop, the identification's bookkeeping, and the standing
+machine still on six and on four legs."""
+import math
+
+import numpy as np
+import pytest
+
+from mecant_bringup import loops as L
+from mecant_bringup.offline import OfflineMachine
+from mecant_config import params as P
+
+
+def test_margins_of_an_integrator_with_a_delay():
+    """L = K e^{-sT} / s: crossover at K rad/s, PM = 90 deg - K T, phase -180 deg at pi / (2 T)."""
+    k, delay = 2.0 * math.pi * 1.0, 0.05
+    f = np.geomspace(0.1, 20.0, 400)
+    s = 2j * math.pi * f
+    m = L.margins(f, k * np.exp(-s * delay) / s)
+    assert m['crossover'] == pytest.approx(1.0, rel=0.01)
+    assert m['phase_margin'] == pytest.approx(90.0 - math.degrees(k * delay), abs=0.5)
+    w180 = math.pi / (2 * delay)
+    assert m['phase_crossover'] == pytest.approx(w180 / (2 * math.pi), rel=0.01)
+    assert m['gain_margin'] == pytest.approx(20 * math.log10(w180 / k), abs=0.1)
+
+
+def test_the_loop_as_it_runs_is_its_stiffness_and_damping_on_the_identified_plant():
+    """Standing on six legs the rules stay in their dead zone: the loop gain measured from the
+    feedback equals K P_y + D P_rate computed from the plant's responses."""
+    p = P.load()
+    r = L.identify(p, 'pitch', freqs=(0.8, 2.0, 4.0))
+    k, d = p['body_control.attitude_stiffness'][1], p['body_control.attitude_damping'][1]
+    assert np.allclose(L.linear_loop(r, k, d), r.loop, rtol=0.02)
+    assert np.all(np.abs(r.p_y) > 0) and np.all(np.diff(np.abs(r.p_y)) < 0)      # falls with frequency
+
+
+def altitude_spread(overrides: dict, lifted=(), seconds=3.0) -> float:
+    """Peak-to-peak [m] of the truth altitude of the standing machine over ``seconds``, starting
+    1 s after the support last changed."""
+    m = OfflineMachine(P.load(overrides=overrides), 'flat')
+    z = []
+    try:
+        m.run(1.0)
+        if lifted:
+            m.body.lift_legs(list(lifted))
+        m.run(2.0)
+        m.run(seconds, lambda t: z.append(m.sim.truth().altitude))
+    finally:
+        m.close()
+    return float(np.ptp(z))
+
+
+@pytest.mark.parametrize('lifted, limit', [((), 0.002), ((3, 4), 0.005)], ids=['six legs', 'four legs'])
+def test_standing_still_the_body_stays_within_its_band(lifted, limit):
+    assert altitude_spread({}, lifted) <= limit
