@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Identify the posture loops of the standing machine and print their gain and phase margins.
 
-    python scripts/identify_loops.py [--delays 0,0.02] [--lifted none,3+4] [--axes altitude,roll,pitch]
+    python scripts/identify_loops.py [--delays 0,0.02] [--lifted none,3+4] [--axes altitude,roll,pitch] [--scenario flat]
                                      [--set NAME=VALUE ...] [--design] [--cache out/loops/plants.pkl]
 
 For each transport delay (every hop alike) and support (six legs, or legs
@@ -76,6 +76,7 @@ def main() -> int:
     ap.add_argument('--delays', default='0,0.02', help='transport delay per hop [s], comma-separated')
     ap.add_argument('--lifted', default='none,3+4', help='supports: none (six legs) or legs lifted, e.g. 3+4')
     ap.add_argument('--axes', default=','.join(L.AXES))
+    ap.add_argument('--scenario', default='flat', help='the ground it stands on (forklift: leg 2 on a fork)')
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE')
     ap.add_argument('--design', action='store_true', help='choose stiffness and damping on the identified plants')
     ap.add_argument('--cache', type=pathlib.Path, help='keep the identified responses here (and reuse them)')
@@ -91,9 +92,9 @@ def main() -> int:
         p = P.load(overrides={**overrides, **{f'transport.{h}_delay': delay for h in ('sensor', 'valve', 'state',
                                                                                        'command')}})
         for axis in axes:
-            key = (delay, lifted, axis, tuple(sorted((k, repr(v)) for k, v in overrides.items())))
+            key = (args.scenario, delay, lifted, axis, tuple(sorted((k, repr(v)) for k, v in overrides.items())))
             if key not in cache:
-                r = L.identify(p, axis, legs_lifted=lifted)
+                r = L.identify(p, axis, legs_lifted=lifted, scenario=args.scenario)
                 r.samples = {}
                 cache[key] = r
                 if args.cache:

@@ -52,3 +52,11 @@ def altitude_spread(overrides: dict, lifted=(), seconds=3.0) -> float:
 @pytest.mark.parametrize('lifted, limit', [((), 0.002), ((3, 4), 0.005)], ids=['six legs', 'four legs'])
 def test_standing_still_the_body_stays_within_its_band(lifted, limit):
     assert altitude_spread({}, lifted) <= limit
+
+
+@pytest.mark.parametrize('axis', ['altitude', 'pitch'])
+def test_on_six_legs_the_altitude_and_pitch_loops_have_their_margins(axis):
+    """The goal of >= 45 deg and >= 6 dB, as the loops run, around their crossovers."""
+    r = L.identify(P.load(), axis, freqs=(0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0))
+    m = L.margins(r.f, r.loop)
+    assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m

@@ -65,14 +65,15 @@ def _coefficient(t, x, f) -> complex:
 
 
 def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FREQUENCIES,
-             amplitude: float | None = None, settle: float = 3.0, seed: int = 0) -> Response:
-    """Stepped-sine identification of one posture loop of the standing machine (offline runner)."""
+             amplitude: float | None = None, settle: float = 3.0, seed: int = 0, scenario: str = 'flat') -> Response:
+    """Stepped-sine identification of one posture loop of the machine standing on ``scenario``
+    with ``legs_lifted`` held in the air (offline runner)."""
     from mecant_config.timing import to_s
 
     from .offline import OfflineMachine
     k = AXES.index(axis)
     amp = AMPLITUDE[axis] if amplitude is None else amplitude
-    m = OfflineMachine(p, 'flat', seed)
+    m = OfflineMachine(p, scenario, seed)
     posture = m.body.posture
     original = posture.correction
     plan = _schedule(freqs)

@@ -182,13 +182,14 @@
       rules_attitude_5: [0.0087, 1575.0, 1575.0, 0.0, 0.75, 0.015, 0.02, 530.0, 3.0, 2.0, 0.15, 2.0, 52500.0, 3.0]
       rules_attitude_4: [0.0087, 1680.0, 1680.0, 0.0, 0.75, 0.015, 0.02, 560.0, 3.0, 2.0, 0.15, 2.0, 56000.0, 3.0]
       ground_search_force: 500.0  # [N] foot force ordered to a healthy leg without contact: it moves down (5.3.5)
-      altitude_damping: 15000.0   # [N/(m/s)] rate damping of the altitude, every body cycle, added to the rules. est.
-      attitude_damping: [7500.0, 8000.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro, every body cycle. est.:
-                                  # with 6 000 the roll rang after a couple (recovery 0.4-1.1 s), 12 000 oscillated
-      altitude_stiffness: 60000.0 # [N/m] altitude error stiffness every body cycle, added to the rules. est.
-      attitude_stiffness: [150000.0, 80000.0]  # [N m/rad] roll, pitch error stiffness every body cycle, added to the rules. est.
-                                  # pitch softer: 150 000 on I_yy = 824 kg m^2 is a 2.1 Hz mode the force loops' lag
-                                  # turned into a +-2 deg limit cycle while walking (rear feet lost contact)
+      # The posture loops' stiffness and damping, added to the rules every body cycle: chosen on the
+      # standing machine's identified plant for gain and phase margins (scripts/identify_loops.py,
+      # docs/CLOSED_LOOP.md "Margins"); the legs' force loops already damp the body, and more damping
+      # on the lagged rate estimates cost margin (altitude 15 000 / roll 7 500: 5 dB, 1 dB on four legs).
+      altitude_damping: 3000.0    # [N/(m/s)] rate damping of the altitude (its filtered finite difference)
+      attitude_damping: [1000.0, 6500.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro
+      altitude_stiffness: 50000.0 # [N/m] altitude error stiffness
+      attitude_stiffness: [200000.0, 90000.0]  # [N m/rad] roll, pitch error stiffness
       sinkage_limit: 0.3          # [m] the force schemes hold the altitude over the surface where the feet landed,
                                   # not over the feet sunk since (body_ctrl sinkage.py); at most this per foot.
                                   # 0 = over the feet (4.1.3): on walk_soft the body went down with them
