@@ -13,8 +13,9 @@ command computed after it. The last lines are ``real-time factor, MODE: X``.
 
 ``--view``: the cost of the live view (mecant_bringup.view) in the in-process
 graph: its real-time factor without the bridge, with the bridge and no
-viewer, and with one viewer subscribed to every channel (each twice,
-alternating, the better of the two), and the last two against the first.
+viewer, with a viewer (another process) of the layout's topics and with one
+of every channel (each twice, alternating, the better of the two), each
+against the first.
 """
 from __future__ import annotations
 
@@ -88,33 +89,53 @@ def in_process(args):
     return wall, cpu, lat
 
 
+def _viewer(url: str, topics, stop) -> None:
+    """A Foxglove client in its own process (a viewer is another program, usually another computer)."""
+    from mecant_bringup.view import ViewClient
+    client = ViewClient(url, topics, keep=False)
+    stop.wait()
+    client.close()
+    print(f'  viewer received {sum(client.counts.values())} messages on {len(client.counts)} channels'
+          + (f' ({client.error})' if client.error else ''), flush=True)
+
+
 def view_cost(args) -> dict[str, float]:
-    """Real-time factors of the in-process graph without the view's bridge, with it, with a viewer."""
+    """Real-time factors of the in-process graph without the view's bridge, with it and no viewer,
+    with a viewer of the layout's topics and with one of every channel."""
+    import multiprocessing
+    import pathlib
+
     from mecant_bringup.graph import MachineGraph
-    from mecant_bringup.view import ViewBridge, ViewClient
+    from mecant_bringup.view import SCENE_TOPICS, ViewBridge, layout_topics
     from mecant_config import params as P
+    layout = sorted(layout_topics(pathlib.Path(__file__).resolve().parents[1] / 'docs' / 'foxglove' / 'mecant.json')
+                    | set(SCENE_TOPICS))
+    viewers = {'no bridge': False, 'bridge, no viewer': False, 'bridge, a viewer of the layout': layout,
+               'bridge, a viewer of every channel': None}
+    ctx = multiprocessing.get_context('spawn')
     best: dict[str, float] = {}
     for _ in range(2):
-        for label in ('no bridge', 'bridge, no viewer', 'bridge, one viewer'):
+        for label, topics in viewers.items():
             with MachineGraph(args.scenario) as g:
-                bridge = client = None
+                bridge = proc = None
+                stop = ctx.Event()
                 if label != 'no bridge':
                     bridge = ViewBridge(g.helper('view'), P.load(), port=0, terrain=g.sim.sim.terrain)
-                if label == 'bridge, one viewer':
-                    client = ViewClient(f'ws://127.0.0.1:{bridge.port}', None, keep=False)
+                if topics is not False:
+                    proc = ctx.Process(target=_viewer, args=(f'ws://127.0.0.1:{bridge.port}', topics, stop))
+                    proc.start()
                 try:
-                    g.spin_for(1.5)                      # discovery, the viewer's subscriptions
+                    g.spin_for(3.0)                      # the viewer's start, discovery, subscriptions
                     g.run(1.0)
                     factor = args.seconds / g.run(args.seconds)
                 finally:
-                    if client is not None:
-                        client.close()
-                        print(f'  viewer received {sum(client.counts.values())} messages on {len(client.counts)} '
-                              f'channels' + (f' ({client.error})' if client.error else ''))
+                    if proc is not None:
+                        stop.set()
+                        proc.join(10)
                     if bridge is not None:
                         bridge.close()
             best[label] = max(best.get(label, 0.0), factor)
-            print(f'  {label}: real-time factor {factor:.2f}')
+            print(f'  {label}: real-time factor {factor:.2f}', flush=True)
     return best
 
 
@@ -190,8 +211,8 @@ def main():
     if args.view:
         f = view_cost(args)
         base = f['no bridge']
-        for label in ('bridge, no viewer', 'bridge, one viewer'):
-            print(f'live view, {label}: real-time factor {f[label]:.2f}, {100 * (1 - f[label] / base):+.1f} % '
+        for label in ('bridge, no viewer', 'bridge, a viewer of the layout', 'bridge, a viewer of every channel'):
+            print(f'live view, {label}: real-time factor {f[label]:.2f}, costs {100 * (1 - f[label] / base):.1f} % '
                   f'of the graph\'s {base:.2f} without the bridge')
         return
     hog = subprocess.Popen([sys.executable, '-c', 'while True: pass']) if args.busy_core else None

@@ -18,7 +18,7 @@ from mecant_bringup.cli import main as cli
 from mecant_bringup.graph import MachineGraph, record_run
 from mecant_bringup.runs import load_run
 from mecant_bringup.scene import scene_from_bag
-from mecant_bringup.view import SCENE_TOPICS, ViewBridge, ViewClient
+from mecant_bringup.view import SCENE_TOPICS, ViewBridge, ViewClient, layout_topics
 from mecant_config import params as P
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -51,6 +51,8 @@ def watch(seconds: float, topics):
 def test_a_viewer_gets_the_scene_and_a_mecant_msgs_topic_and_decodes_both():
     bridge, client = watch(3.0, ['/scene', '/leg_3/state', '/view/feet'])
     assert client.error is None
+    assert {'/leg_3/state', '/body/state', '/sim/truth/odom'} <= bridge.subscribed    # the scene's, and the asked
+    assert '/leg_3/sensors' not in bridge.subscribed and '/imu' not in bridge.subscribed
     channels = {c['topic']: c for c in client.channels.values()}
     scene_ch, leg_ch = channels['/scene'], channels['/leg_3/state']
     assert scene_ch['schemaName'] == 'foxglove.SceneUpdate'
@@ -70,21 +72,20 @@ def test_a_viewer_gets_the_scene_and_a_mecant_msgs_topic_and_decodes_both():
     assert set(feet) == {f'leg_{i}' for i in range(1, 7)} and feet['leg_3']['normal'] > 500.0
 
 
-def test_without_a_viewer_the_bridge_encodes_nothing():
+def test_without_a_viewer_the_bridge_subscribes_to_nothing_and_encodes_nothing():
     bridge, _ = watch(1.0, None)
-    assert bridge.forwarded == 0 and bridge.scenes == 0
+    assert bridge.forwarded == 0 and bridge.scenes == 0 and bridge.subscribed == set()
     assert '/leg_3/state' in bridge.channels          # advertised all the same
 
 
-def test_the_layout_plots_topics_the_view_serves():
-    layout = json.loads((ROOT / 'docs' / 'foxglove' / 'mecant.json').read_text())
+def test_the_layout_shows_topics_the_view_serves():
+    path = ROOT / 'docs' / 'foxglove' / 'mecant.json'
     served = set(SCENE_TOPICS) | {'/diagnostics', '/body/state'} | \
         {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
-    paths = [p['value'] for c in layout['configById'].values() for p in c.get('paths', [])]
-    assert len(paths) >= 20
-    for p in paths:
-        assert p.split('.')[0] in served, p
-    assert layout['configById']['3D!machine']['topics'] == {'/scene': {'visible': True}}
+    shown = layout_topics(path)
+    assert {'/scene', '/view/attitude', '/view/feet', '/diagnostics', '/leg_6/command'} <= shown <= served
+    layout = json.loads(path.read_text())
+    assert sum(len(c.get('paths', [])) for c in layout['configById'].values()) >= 20
 
 
 def test_a_recorded_bag_reads_with_the_mcap_reader_and_gets_its_scene(tmp_path):

@@ -186,6 +186,19 @@ class MachineView:
         knee = np.array([foot[0], foot[1], self.hips[i - 1][2]])
         return np.array([self.hips[i - 1], knee, foot])
 
+    def colour(self, i: int) -> tuple:
+        """Leg ``i``'s colour: red on a fault, green supporting, orange in the air."""
+        return RED if self.legs[i].fault else GREEN if i in self.support else ORANGE
+
+    def support_loop(self) -> np.ndarray:
+        """The supporting feet (body frame) in order around their centre: the support polygon
+        (empty below three feet)."""
+        f = np.array([self.legs[i].foot for i in self.support if np.all(np.isfinite(self.legs[i].foot))])
+        if len(f) < 3:
+            return np.zeros((0, 3))
+        c = f[:, :2].mean(axis=0)
+        return f[np.argsort(np.arctan2(f[:, 1] - c[1], f[:, 0] - c[0]))]
+
     def slip(self, i: int) -> float:
         """|F_t| / F_n of the leg's estimated ground force (NaN below ``LOADED``)."""
         f = self.legs[i].force
@@ -212,12 +225,9 @@ class MachineView:
         lines = []
         for i in range(1, 7):
             pts = self.leg_points(i)
-            if pts is None:
-                continue
-            v = self.legs[i]
-            colour = RED if v.fault else GREEN if i in self.support else ORANGE
-            lines.append(LinePrimitive(type=LinePrimitiveLineType.LineStrip, pose=_pose(), thickness=0.05,
-                                       points=[_p(q) for q in pts], color=_colour(colour)))
+            if pts is not None:
+                lines.append(LinePrimitive(type=LinePrimitiveLineType.LineStrip, pose=_pose(), thickness=0.05,
+                                           points=[_p(q) for q in pts], color=_colour(self.colour(i))))
         return SceneEntity(timestamp=ts, frame_id='base_link', id='legs', frame_locked=True, lines=lines)
 
     def _forces(self, ts) -> SceneEntity:
@@ -233,14 +243,11 @@ class MachineView:
         return SceneEntity(timestamp=ts, frame_id='base_link', id='foot_forces', frame_locked=True, arrows=arrows)
 
     def _support(self, ts) -> SceneEntity:
-        feet = [self.legs[i].foot for i in self.support if np.all(np.isfinite(self.legs[i].foot))]
+        f = self.support_loop()
         lines, spheres = [], []
-        if len(feet) >= 3:
-            f = np.array(feet)
-            centre = f[:, :2].mean(axis=0)
-            order = np.argsort(np.arctan2(f[:, 1] - centre[1], f[:, 0] - centre[0]))
+        if len(f):
             lines.append(LinePrimitive(type=LinePrimitiveLineType.LineLoop, pose=_pose(), thickness=0.03,
-                                       points=[_p(q) for q in f[order]], color=_colour(GREEN)))
+                                       points=[_p(q) for q in f], color=_colour(GREEN)))
             spheres.append(SpherePrimitive(pose=_pose((self.cg[0], self.cg[1], float(f[:, 2].mean()))),
                                            size=Vector3(x=0.08, y=0.08, z=0.08), color=_colour(RED)))
         return SceneEntity(timestamp=ts, frame_id='base_link', id='support', frame_locked=True, lines=lines,
@@ -401,10 +408,8 @@ def render(view: MachineView, path, title: str = '') -> None:
     h = view.size / 2
     for ax, (a, b), name in ((axes[0], (0, 1), 'from above'), (axes[1], (0, 2), 'from the side (y = 0 plane)')):
         ax.add_patch(plt.Rectangle((-h[a], -h[b]), 2 * h[a], 2 * h[b], fill=False, color='0.4'))
-        feet = np.array([view.legs[i].foot for i in view.support if np.all(np.isfinite(view.legs[i].foot))])
-        if a == 0 and b == 1 and len(feet) >= 3:
-            c = feet[:, :2].mean(axis=0)
-            loop = feet[np.argsort(np.arctan2(feet[:, 1] - c[1], feet[:, 0] - c[0]))]
+        loop = view.support_loop()
+        if b == 1 and len(loop):
             ax.plot(*np.vstack([loop, loop[:1]])[:, :2].T, color=GREEN[:3], lw=1.2, ls='--', label='support polygon')
             ax.plot(view.cg[0], view.cg[1], 'o', color=RED[:3], label='centre of gravity')
         for i in range(1, 7):
@@ -412,8 +417,7 @@ def render(view: MachineView, path, title: str = '') -> None:
             if pts is None:
                 continue
             v = view.legs[i]
-            colour = RED if v.fault else GREEN if i in view.support else ORANGE
-            ax.plot(pts[:, a], pts[:, b], color=colour[:3], lw=2.5, alpha=0.8)
+            ax.plot(pts[:, a], pts[:, b], color=view.colour(i)[:3], lw=2.5, alpha=0.8)
             ax.annotate(str(i), (pts[-1, a], pts[-1, b]), textcoords='offset points', xytext=(4, 4), fontsize=8)
             if np.linalg.norm(v.force) > 50.0:
                 f = v.force * FORCE_SCALE

@@ -10,10 +10,11 @@ on ``/scene`` (``foxglove.SceneUpdate``), its frames on ``/tf``
 (``foxglove.FrameTransforms``) and the layout's plot records on
 ``/view/attitude`` and ``/view/feet`` (JSON).
 
-Nothing is encoded for nobody: a forwarded message is handed on only when a
-viewer subscribes to its channel, the scene's state topics are deserialized
-only while a viewer subscribes to the scene, frames or plots, and the scene
-is built only then. The server is foxglove-sdk's (the maintained Foxglove
+Nothing is done for nobody: every topic is advertised, but the bridge
+subscribes to a ROS topic only while a viewer subscribes to its channel (or,
+for the scene's state topics, to the scene, its frames or plots), and builds
+the scene only then, from the latest message of each state topic; the
+subscriptions follow the viewers' every 0.25 s. The server is foxglove-sdk's (the maintained Foxglove
 SDK, a Rust server: serialization and sockets do not run on the Python
 interpreter the graph shares); it listens on localhost unless told
 otherwise.
@@ -25,6 +26,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import pathlib
 import struct
 import threading
 import time
@@ -40,7 +42,7 @@ from .bagtypes import typestore
 from .recorder import get_message
 from .scene import MachineView, update_from, view_channels
 
-__all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS', 'start_view', 'address']
+__all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS', 'start_view', 'address', 'layout_topics']
 
 SCENE_TOPICS = ('/scene', '/tf', '/view/attitude', '/view/feet')
 _STATE = {'/sim/truth/odom', '/body/state'} | {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
@@ -57,19 +59,27 @@ class ViewBridge:
         self.server = foxglove.start_server(name='mecant', host=host, port=port, context=self.ctx)
         self.port = self.server.port
         self.store = typestore()
-        self.channels: dict[str, Channel] = {}
-        self._subs = {}
+        self.channels: dict[str, tuple[Channel, type]] = {}     # topic -> (channel, message class)
+        self._subs: dict[str, object] = {}                       # topic -> ROS subscription, while needed
+        self._unknown: set[str] = set()
+        self._latest: dict[str, tuple[type, bytes]] = {}          # state topic -> its latest message, raw
         self.scene_channel, self.tf_channel, self.plot_channels = view_channels(self.ctx)
         self._terrain_sent = 0.0
         self.forwarded = 0          # messages handed to a viewer
         self.scenes = 0             # scenes built
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         node.create_timer(1.0, self.scan, clock=steady)
+        node.create_timer(0.25, self.follow_viewers, clock=steady)
         node.create_timer(1.0 / rate, self.publish_scene, clock=steady)
         self.scan()
 
     def close(self) -> None:
         self.server.stop()
+
+    @property
+    def subscribed(self) -> set[str]:
+        """The ROS topics the bridge subscribes to now (what its viewers need)."""
+        return set(self._subs)
 
     @property
     def watched(self) -> bool:
@@ -78,26 +88,35 @@ class ViewBridge:
             any(c.has_sinks() for c in self.plot_channels.values())
 
     def scan(self) -> None:
-        """Forward the topics that appeared since the last scan."""
+        """Advertise the topics that appeared since the last scan."""
         for topic, types in self.node.get_topic_names_and_types():
-            if topic in self._subs or topic in SCENE_TOPICS or (self.topics is not None and topic not in self.topics):
+            if topic in self.channels or topic in self._unknown or topic in SCENE_TOPICS or \
+                    (self.topics is not None and topic not in self.topics):
                 continue
             msgtype = types[0]
             try:
                 cls = get_message(msgtype)
                 definition, _ = self.store.generate_msgdef(msgtype, ros_version=2)
             except (KeyError, AttributeError, ModuleNotFoundError, ValueError):
-                self.node.get_logger().warn(f'view: {topic} has unknown type {msgtype}; not forwarded',
-                                            throttle_duration_sec=10.0)
-                self._subs[topic] = None
+                self.node.get_logger().warn(f'view: {topic} has unknown type {msgtype}; not forwarded')
+                self._unknown.add(topic)
                 continue
-            ch = Channel(topic, schema=Schema(name=msgtype, encoding='ros2msg', data=definition.encode()),
-                         message_encoding='cdr', context=self.ctx)
-            self.channels[topic] = ch
-            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
-            self._subs[topic] = self.node.create_subscription(
-                cls, topic, lambda raw, topic=topic, ch=ch, cls=cls: self._on_message(topic, ch, cls, raw), qos,
-                raw=True)
+            self.channels[topic] = (Channel(topic, schema=Schema(name=msgtype, encoding='ros2msg',
+                                                                 data=definition.encode()),
+                                            message_encoding='cdr', context=self.ctx), cls)
+
+    def follow_viewers(self) -> None:
+        """Subscribe to the ROS topics a viewer needs now, and to no other."""
+        watched = self.watched
+        for topic, (ch, cls) in self.channels.items():
+            need = ch.has_sinks() or (watched and topic in _STATE)
+            if need and topic not in self._subs:
+                qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+                self._subs[topic] = self.node.create_subscription(
+                    cls, topic, lambda raw, topic=topic, ch=ch, cls=cls: self._on_message(topic, ch, cls, raw), qos,
+                    raw=True)
+            elif not need and topic in self._subs:
+                self.node.destroy_subscription(self._subs.pop(topic))
 
     def _now(self) -> int:
         return self.node.get_clock().now().nanoseconds
@@ -106,12 +125,15 @@ class ViewBridge:
         if ch.has_sinks():
             ch.log(bytes(raw), log_time=self._now())
             self.forwarded += 1
-        if topic in _STATE and self.watched:
-            update_from(self.view, topic, deserialize_message(raw, cls))
+        if topic in _STATE:
+            self._latest[topic] = (cls, raw)       # deserialized at the next scene, the latest only
 
     def publish_scene(self) -> None:
         if not self.watched:
             return
+        for topic, (cls, raw) in self._latest.items():
+            update_from(self.view, topic, deserialize_message(raw, cls))
+        self._latest.clear()
         now = self._now()
         terrain = time.monotonic() - self._terrain_sent > 5.0       # the terrain (big, static) every 5 s
         if terrain:
@@ -123,6 +145,19 @@ class ViewBridge:
             self.plot_channels[topic].log(json.dumps(record), log_time=now)
 
 
+def layout_topics(path) -> set[str]:
+    """The topics a Foxglove layout file shows: its plots' paths, its 3D panel's topics, the
+    diagnostics panel's."""
+    d = json.loads(pathlib.Path(path).read_text())
+    out = set()
+    for cfg in d['configById'].values():
+        out |= {p['value'].split('.')[0] for p in cfg.get('paths', [])}
+        out |= set(cfg.get('topics', {}))
+        if 'topicToRender' in cfg:
+            out.add(cfg['topicToRender'])
+    return out
+
+
 def address(text: str) -> tuple[str, int]:
     """``PORT`` or ``HOST:PORT`` -> (host, port); localhost by default."""
     host, _, port = text.rpartition(':')
@@ -132,7 +167,7 @@ def address(text: str) -> tuple[str, int]:
 
 
 def start_view(node, p: dict, scenario: str, where: tuple[str, int]) -> ViewBridge:
-    """A bridge on ``node`` for a run of ``scenario`` (its terrain drawn), listening on ``address``
+    """A bridge on ``node`` for a run of ``scenario`` (its terrain drawn), listening on ``where``
     (host, port); says where to connect."""
     from mecant_sim.scenario import load_scenario
     bridge = ViewBridge(node, p, host=where[0], port=where[1], terrain=load_scenario(scenario).terrain)
