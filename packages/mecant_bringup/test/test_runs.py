@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from mecant_bringup import analysis as A
-from mecant_bringup.joy import JS_AXIS, JS_BUTTON, JS_EVENT, Keyboard, Script, decode_js_events
+from mecant_bringup.joy import JS_AXIS, JS_BUTTON, JS_EVENT, Keyboard, Radio, Script, decode_js_events
+from mecant_config import params
 from mecant_bringup.runs import RunError, available_runs, load_run, parse_run
 
 
@@ -42,6 +43,21 @@ def test_keyboard_axes_return_to_zero_and_space_toggles_enable():
     assert axes[1] == 0.5 and buttons[4] == 1
     axes, _ = k.read(now=0.5)
     assert axes[1] == 0.0
+
+
+def test_the_radio_asks_once_per_press_for_a_mode_or_an_altitude_step():
+    p = params.load()
+    radio, k = Radio(p), Keyboard()
+    k.feed('4')                                         # walk
+    _, buttons = k.read()
+    assert radio.update(buttons) == [('mode', 'walk')]
+    assert radio.update(k.read()[1]) == []              # a key press is one press
+    held = [0] * 12
+    held[p['operator.altitude_up_button']] = 1
+    assert radio.update(held) == [('altitude', p['operator.altitude_step'])]
+    assert radio.update(held) == []                     # held down: still one request
+    k.feed('-')
+    assert radio.update(k.read()[1]) == [('altitude', -p['operator.altitude_step'])]
 
 
 def test_script_holds_each_entry_until_the_next():
