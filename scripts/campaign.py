@@ -24,7 +24,8 @@ import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from mecant_bringup.campaign import CampaignError, expand, load_campaign, run_campaign, write_table
+from mecant_bringup.campaign import CampaignError, expand, load_campaign, run_campaign
+from mecant_bringup.campaign_table import write_table
 
 
 def _interrupt(signum, frame):

@@ -25,7 +25,7 @@ def main() -> int:
     ap.add_argument('--still', type=float, help='with --scene: the still scene.png at this time [s] (default: the end)')
     args = ap.parse_args()
     if args.scene:
-        from mecant_bringup.scene import scene_from_bag
+        from mecant_bringup.scene_bag import scene_from_bag
         from mecant_config import params as P
         out = args.out or args.bag.parent / f'{args.bag.name}_plots'
         out.mkdir(parents=True, exist_ok=True)

@@ -8,6 +8,7 @@ import pytest
 
 from mecant_bringup import analysis as A
 from mecant_bringup import campaign as C
+from mecant_bringup.campaign_table import write_table
 from mecant_bringup.graph import record_run
 from mecant_bringup.runs import load_run
 
@@ -20,7 +21,7 @@ def pool(n=2):
 
 
 def tables(out: pathlib.Path) -> tuple[str, str]:
-    C.write_table(SMOKE, out)
+    write_table(SMOKE, out)
     return (out / 'cases.csv').read_text(), (out / 'summary.md').read_text()
 
 

@@ -17,7 +17,7 @@ from mecant_bringup import analysis as A
 from mecant_bringup.cli import main as cli
 from mecant_bringup.graph import MachineGraph, record_run
 from mecant_bringup.runs import load_run
-from mecant_bringup.scene import scene_from_bag
+from mecant_bringup.scene_bag import scene_from_bag
 from mecant_bringup.view import SCENE_TOPICS, ViewBridge, ViewClient, layout_topics
 from mecant_config import params as P
 

@@ -8,8 +8,8 @@ truth pose, ``base_link`` -> each leg's ``leg_N_hip`` and ``leg_N_foot``)
 and small JSON records the layout plots (:meth:`plots`: attitude against its
 reference, altitude, each foot's estimated and ordered force and its slip
 ratio F_t/F_n). The live bridge (:mod:`mecant_bringup.view`) and the bag
-scene writer (``scripts/plot_bag.py --scene``) both use it, so a bag and a
-live run look the same. No rclpy.
+scene writer (:mod:`mecant_bringup.scene_bag`, ``scripts/plot_bag.py --scene``)
+both use it, so a bag and a live run look the same. No rclpy.
 
 Drawing: each leg is drawn from its reported joints by forward kinematics
 (Eq. 1-3): hip, the radial link at hip height out to above the foot, the
@@ -33,7 +33,7 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
 
 from mecant_config import kinematics as K
 
-__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'scene_from_bag', 'update_from', 'view_channels', 'render']
+__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'update_from', 'view_channels']
 
 FORCE_SCALE = 1.0 / 5000.0     # [m/N] arrow length per newton
 LOADED = 500.0                 # [N] a foot carrying this or more counts in the slip ratio (analysis.LOADED)
@@ -323,66 +323,6 @@ class MachineView:
         return {'/view/attitude': clean(attitude), '/view/feet': clean(feet)}
 
 
-def scene_from_bag(bag, out, p: dict, period: float = 0.1, still_at: float | None = None, still=None) -> int:
-    """Write the live view's ``/scene``, ``/tf``, ``/view/attitude`` and ``/view/feet`` for a recorded
-    bag into the MCAP file ``out`` (open it in Foxglove beside the bag), every ``period`` s of its
-    time; the terrain is the scenario the simulator's diagnostics name. With ``still`` (a PNG path)
-    :func:`render` draws the scene at ``still_at`` s (default: the end). Returns the scenes written."""
-    import json
-    import pathlib
-
-    import foxglove
-    from rosbags.rosbag2 import Reader
-
-    from mecant_sim.scenario import ScenarioError, load_scenario
-
-    from .bagtypes import typestore
-    store = typestore()
-    view = MachineView(p)
-    ctx = foxglove.Context()
-    out = pathlib.Path(out)
-    if out.exists():
-        out.unlink()
-    written, next_t, terrain_due = 0, None, True
-    with foxglove.open_mcap(str(out), context=ctx):
-        scene_ch, tf_ch, plot_ch = view_channels(ctx)
-        with Reader(pathlib.Path(bag)) as reader:
-            wanted = [c for c in reader.connections if c.topic in _BAG_TOPICS or c.topic in _LEG_TOPICS]
-            for conn, stamp, raw in reader.messages(connections=wanted):
-                topic = conn.topic
-                if topic == '/diagnostics' and view.terrain is None:
-                    m = store.deserialize_cdr(raw, conn.msgtype)
-                    for st in m.status:
-                        for kv in st.values:
-                            if kv.key == 'scenario':
-                                try:
-                                    view.terrain = load_scenario(kv.value).terrain
-                                except ScenarioError:
-                                    pass
-                    continue
-                m = store.deserialize_cdr(raw, conn.msgtype)
-                update_from(view, topic, m)
-                next_t = stamp if next_t is None else next_t
-                if stamp >= next_t and view.heard_truth:
-                    scene_ch.log(view.scene(stamp, terrain=terrain_due and view.terrain is not None), log_time=stamp)
-                    terrain_due = terrain_due and view.terrain is None
-                    tf_ch.log(view.frames(stamp), log_time=stamp)
-                    for t, record in view.plots().items():
-                        plot_ch[t].log(json.dumps(record), log_time=stamp)
-                    written += 1
-                    next_t = stamp + int(period * 1e9)
-                    if still is not None and still_at is not None and stamp >= still_at * 1e9:
-                        render(view, still, f'{pathlib.Path(bag).name} at {stamp * 1e-9:.1f} s')
-                        still = None
-    if still is not None:
-        render(view, still, f'{pathlib.Path(bag).name}, end')
-    return written
-
-
-_BAG_TOPICS = {'/sim/truth/odom', '/body/state', '/diagnostics'}
-_LEG_TOPICS = {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
-
-
 def update_from(view: MachineView, topic: str, m) -> None:
     """One message of the scene's topics into ``view`` (the live bridge and the bag writer alike)."""
     if topic == '/sim/truth/odom':
@@ -395,41 +335,3 @@ def update_from(view: MachineView, topic: str, m) -> None:
         view.leg_state(int(m.leg_id), m.joint_position, (p.x, p.y, p.z), (f.x, f.y, f.z), m.contact, m.fault)
     elif topic.endswith('/command'):
         view.leg_command(int(topic.split('/')[1].split('_')[1]), (m.force.x, m.force.y, m.force.z))
-
-
-def render(view: MachineView, path, title: str = '') -> None:
-    """A still of the scene's machine entities (body, legs, foot forces, support polygon, centre of
-    gravity) from above and from the side, body frame, drawn with matplotlib: what the 3D panel
-    shows, for documents."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={'width_ratios': [1.1, 1.4]})
-    h = view.size / 2
-    for ax, (a, b), name in ((axes[0], (0, 1), 'from above'), (axes[1], (0, 2), 'from the side (y = 0 plane)')):
-        ax.add_patch(plt.Rectangle((-h[a], -h[b]), 2 * h[a], 2 * h[b], fill=False, color='0.4'))
-        loop = view.support_loop()
-        if b == 1 and len(loop):
-            ax.plot(*np.vstack([loop, loop[:1]])[:, :2].T, color=GREEN[:3], lw=1.2, ls='--', label='support polygon')
-            ax.plot(view.cg[0], view.cg[1], 'o', color=RED[:3], label='centre of gravity')
-        for i in range(1, 7):
-            pts = view.leg_points(i)
-            if pts is None:
-                continue
-            v = view.legs[i]
-            ax.plot(pts[:, a], pts[:, b], color=view.colour(i)[:3], lw=2.5, alpha=0.8)
-            ax.annotate(str(i), (pts[-1, a], pts[-1, b]), textcoords='offset points', xytext=(4, 4), fontsize=8)
-            if np.linalg.norm(v.force) > 50.0:
-                f = v.force * FORCE_SCALE
-                ax.arrow(v.foot[a], v.foot[b], f[a], f[b], color=BLUE[:3], width=0.015, length_includes_head=True,
-                         zorder=3, alpha=0.85)
-        ax.set_aspect('equal')
-        ax.set_xlabel('x [m]')
-        ax.set_ylabel('y [m]' if b == 1 else 'z [m]')
-        ax.set_title(name, fontsize=9)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7, loc='lower left')
-    fig.suptitle(title + ': legs green supporting, orange in the air; foot forces blue, 1 m per 5 kN', fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
