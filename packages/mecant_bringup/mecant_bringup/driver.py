@@ -66,10 +66,12 @@ class RunDriver:
         self._advance()
 
     def _watchdog(self) -> None:
-        """Take what waits in the driver's subscriptions (:func:`~mecant_config.ros_params.drain`)
-        once it has made no progress for a moment."""
+        """Once it has made no progress for a moment: take what waits in the driver's subscriptions
+        (:func:`~mecant_config.ros_params.drain`) and try again (the graph's services may have been
+        matched since the last message: the first instant waits for them)."""
         if time.monotonic() - self._since > 0.02:
             drain(self.node, ('/imu', '/body/state'))
+            self._advance()
 
     def _advance(self) -> None:
         if self.k == 1 and not all(c.service_is_ready() for c in self.clients.values()):
