@@ -26,6 +26,7 @@ import sys
 
 import numpy as np
 
+from mecant_body_ctrl.posture import RATE_FILTER
 from mecant_bringup import loops as L
 from mecant_config import params as P
 
@@ -41,7 +42,7 @@ def gains(p: dict, axis: str) -> tuple[float, float]:
 
 def rate(p: dict, axis: str, f) -> np.ndarray | float:
     """The damping's rate path: the altitude's filtered finite difference; the gyro as it is."""
-    return L.rate_filter(f, p['body_control.period'], 0.3) if axis == 'altitude' else 1.0
+    return L.rate_filter(f, p['body_control.period'], RATE_FILTER) if axis == 'altitude' else 1.0
 
 
 def fmt(m: dict) -> str:

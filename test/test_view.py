@@ -129,20 +129,20 @@ def test_drive_walks_the_machine_from_its_radio_buttons(tmp_path):
 
 def test_the_command_line_tool_calls_the_services_and_reads_the_topics(capfd):
     with MachineGraph() as g:
-        worker = threading.Thread(target=g.run, args=(6.0,), kwargs={'real_time_factor': 1.0})
+        worker = threading.Thread(target=g.run, args=(12.0,), kwargs={'real_time_factor': 1.0})
         worker.start()
         try:
             d = ['--domain', str(g.domain_id)]
             assert cli([*d, 'set-mode', 'motion']) == 0
             assert 'mode motion' in capfd.readouterr().out
+            assert cli([*d, 'echo', '/body/state']) == 0          # while the graph runs
+            assert 'mode: 1' in capfd.readouterr().out
             assert cli([*d, 'set-altitude', '5.0']) == 1
             assert 'outside' in capfd.readouterr().err
             assert cli([*d, 'lift-legs', '9']) == 1
             assert 'unknown leg id 9' in capfd.readouterr().err
             assert cli([*d, 'topics']) == 0
             assert '/body/state  [mecant_msgs/msg/BodyState]' in capfd.readouterr().out
-            assert cli([*d, 'echo', '/body/state']) == 0
-            assert 'mode: 1' in capfd.readouterr().out
         finally:
             worker.join()
     with pytest.raises(SystemExit):

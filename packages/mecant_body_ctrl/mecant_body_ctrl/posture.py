@@ -15,7 +15,9 @@ import numpy as np
 
 from . import reference as R
 
-__all__ = ['Posture']
+__all__ = ['Posture', 'RATE_FILTER']
+
+RATE_FILTER = 0.3    # weight of a new finite difference in the altitude rate the damping takes
 
 
 class Posture:
@@ -69,7 +71,7 @@ class Posture:
             self._next_rule = (t if self._next_rule is None else self._next_rule) + rp
         self.states = tuple(r.state for r in rules)
         if self._alt_prev is not None:   # filtered altitude rate for the damping term
-            self._alt_rate += 0.3 * ((altitude - self._alt_prev) / dt - self._alt_rate)
+            self._alt_rate += RATE_FILTER * ((altitude - self._alt_prev) / dt - self._alt_rate)
         self._alt_prev = altitude
         vz = self.p[bc + 'max_speed'][2] * dt   # an operator's step becomes a ramp the legs can follow
         self._alt_target += float(np.clip(altitude_ref - self._alt_target, -vz, vz))

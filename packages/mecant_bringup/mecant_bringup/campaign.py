@@ -226,23 +226,15 @@ def scenario_of(run_scenario: str, changes: str):
 
 def run_case(case: Case, version: str = '') -> dict:
     """Play one case offline; its row: identity, overrides, version, digest, every metric, wall time."""
-    from mecant_config.timing import to_ns
-    from .offline import OfflineMachine, SeriesLog
+    from .offline import play
     run = load_run(case.run)
     t0 = time.perf_counter()
     row = {'key': case.key, 'run': case.run, 'seed': case.seed, 'variant': case.variant,
            'parameters': case.parameters, 'duration': case.duration, 'overrides': dict(case.overrides),
            'scenario_changes': json.loads(case.scenario), 'version': version}
     try:
-        p = P.load(overrides={**dict(case.overrides), 'transport.seed': case.seed})
-        m = OfflineMachine(p, scenario_of(run.scenario, case.scenario), case.seed, run=run)
-        m.series = SeriesLog()
-        try:
-            m.run(case.duration + 0.011)
-        finally:
-            m.close()
-        s = m.series.series(case.duration)
-        row['digest'] = m.digest.hexdigest(to_ns(case.duration))
+        row['digest'], s = play(run, case.duration, seed=case.seed, overrides=dict(case.overrides),
+                                scenario=scenario_of(run.scenario, case.scenario), series=True)
         metrics = A.evaluate(s, list(case.metrics), run.settle)
         row['metrics'] = {k: {'value': v[0], 'limit': v[1], 'ok': v[2]} for k, v in metrics.items()}
         if run.mode == 'walk':

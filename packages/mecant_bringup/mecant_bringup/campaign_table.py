@@ -25,6 +25,15 @@ def _values(row: dict) -> dict[str, float]:
     return v
 
 
+def _groups(c: Campaign, rows: dict[str, dict]) -> dict[tuple, list[dict]]:
+    """The finished rows by (run, variant, parameter set), in grid order."""
+    groups: dict[tuple, list[dict]] = {}
+    for case in expand(c):
+        if case.key in rows:
+            groups.setdefault((case.run, case.variant, case.parameters), []).append(rows[case.key])
+    return groups
+
+
 def table_rows(c: Campaign, rows: dict[str, dict]) -> list[dict]:
     """One flat row per case of ``c`` found in ``rows``, in grid order (wall time left out: not a result)."""
     out = []
@@ -42,10 +51,7 @@ def table_rows(c: Campaign, rows: dict[str, dict]) -> list[dict]:
 
 def summary(c: Campaign, rows: dict[str, dict]) -> list[dict]:
     """Per run, variant and parameter set, per metric: cases, median, 5-95 % range, pass rate."""
-    groups: dict[tuple, list[dict]] = {}
-    for case in expand(c):
-        if case.key in rows:
-            groups.setdefault((case.run, case.variant, case.parameters), []).append(rows[case.key])
+    groups = _groups(c, rows)
     out = []
     for (run, variant, pset), rs in groups.items():
         failed = sum(1 for r in rs if r['error'])
@@ -107,10 +113,7 @@ WIDE = (('rms_roll', 'RMS roll [deg]', 1.0, '{:.2f}'), ('rms_pitch', 'RMS pitch 
 def wide_table(c: Campaign, rows: dict[str, dict]) -> str:
     """Markdown, one row per run, variant and parameter set: the walking figures' medians with their
     5-95 % range, and the share of cases that passed every metric of their run file."""
-    groups: dict[tuple, list[dict]] = {}
-    for case in expand(c):
-        if case.key in rows:
-            groups.setdefault((case.run, case.variant, case.parameters), []).append(rows[case.key])
+    groups = _groups(c, rows)
     cols = [w for w in WIDE if any(w[0] in (r.get('figures') or {}) for rs in groups.values() for r in rs)]
     if not cols:
         return ''

@@ -82,12 +82,5 @@ def listen(node) -> TruthDigest:
 
 def offline_digest(run, duration: float, *, seed: int = 0, overrides: dict | None = None) -> str:
     """The truth digest of ``run`` played ``duration`` s by the offline runner."""
-    from mecant_config import params as P
-    from mecant_config.timing import to_ns
-    from .offline import OfflineMachine
-    m = OfflineMachine(P.load(overrides={**(overrides or {}), 'transport.seed': seed}), run.scenario, seed, run=run)
-    try:
-        m.run(duration + 0.011)
-        return m.digest.hexdigest(to_ns(duration))
-    finally:
-        m.close()
+    from .offline import play
+    return play(run, duration, seed=seed, overrides=overrides)[0]

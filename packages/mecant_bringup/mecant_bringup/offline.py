@@ -14,6 +14,7 @@ the graph in one process or in one process per node
 """
 from __future__ import annotations
 
+from types import SimpleNamespace
 from typing import Callable
 
 import numpy as np
@@ -33,7 +34,7 @@ from .analysis import Series, roll_pitch
 from .digest import TruthDigest
 from .runs import MODES, Run, RunScript, describe
 
-__all__ = ['OfflineMachine', 'SeriesLog', 'swing_transfer', 'transfer_time', 'BASELINE_SWING']
+__all__ = ['OfflineMachine', 'SeriesLog', 'play', 'swing_transfer', 'transfer_time', 'BASELINE_SWING']
 
 #: A simpler position servo, the baseline of :func:`swing_transfer`: P and rate damping on the rotary, no
 #: speed feedforward nor pressure feedback, and the cylinders' lumped hose compliance on the rotary motor too.
@@ -42,11 +43,6 @@ BASELINE_SWING = {'leg_control.swing_gain': [40.0, 100.0, 40.0], 'leg_control.sw
              'leg_control.swing_pressure_feedback': [0.0, 0.0, 0.0], 'hydraulics.hose_compliance': [2e-12, 2e-12, 2e-12]}
 
 JOY_MAP = {'axis_vx': 1, 'axis_vy': 0, 'axis_wz': 3, 'enable_button': 4}   # the body node's defaults
-
-
-class _Quaternion:
-    def __init__(self, xyzw):
-        self.x, self.y, self.z, self.w = (float(v) for v in xyzw)
 
 
 class SeriesLog:
@@ -64,8 +60,8 @@ class SeriesLog:
 
     def truth(self, t: float, tr) -> None:
         """/sim/truth/odom, /sim/truth/leg_N/foot_force and /sim/truth/sinkage of one sample."""
-        self._truth.append((t, tr.position.copy(), roll_pitch(_Quaternion(tr.orientation)), tr.foot_force.copy(),
-                            tr.sinkage.copy()))
+        q = SimpleNamespace(**dict(zip('xyzw', map(float, tr.orientation))))    # as the odometry message has it
+        self._truth.append((t, tr.position.copy(), roll_pitch(q), tr.foot_force.copy(), tr.sinkage.copy()))
 
     def leg(self, i: int, t: float, st: Status) -> None:
         """leg_N/state."""
@@ -254,6 +250,22 @@ class OfflineMachine:
 
     def close(self):
         self.sim.close()
+
+
+def play(run: Run, duration: float, *, seed: int = 0, overrides: dict | None = None, scenario=None,
+         series: bool = False) -> tuple[str, Series | None]:
+    """Play ``run`` for ``duration`` s with ``seed`` (noise and transport jitter) and parameter
+    ``overrides`` on ``scenario`` (default: the run's): its truth digest, as the graph's, and with
+    ``series`` what the run's bag would give the analysis."""
+    from mecant_config import params as P
+    m = OfflineMachine(P.load(overrides={**(overrides or {}), 'transport.seed': seed}),
+                       run.scenario if scenario is None else scenario, seed, run=run)
+    m.series = SeriesLog() if series else None
+    try:
+        m.run(duration + 0.011)           # the samples of ``duration`` are all out
+    finally:
+        m.close()
+    return m.digest.hexdigest(to_ns(duration)), m.series.series(duration) if series else None
 
 
 def transfer_time(p: dict) -> float:

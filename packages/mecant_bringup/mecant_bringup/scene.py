@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import numpy as np
 from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransform, FrameTransforms, LinePrimitive,
@@ -33,8 +34,13 @@ from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, FrameTransf
 
 from mecant_config import kinematics as K
 
-__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'quaternion_rpy', 'update_from', 'view_channels']
+from .analysis import roll_pitch
 
+__all__ = ['MachineView', 'LegView', 'FORCE_SCALE', 'STATE_TOPICS', 'quaternion_rpy', 'update_from', 'view_channels']
+
+#: the topics :func:`update_from` takes into a :class:`MachineView`
+STATE_TOPICS = frozenset({'/sim/truth/odom', '/body/state'} |
+                         {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')})
 FORCE_SCALE = 1.0 / 5000.0     # [m/N] arrow length per newton
 LOADED = 500.0                 # [N] a foot carrying this or more counts in the slip ratio (analysis.LOADED)
 GREEN, ORANGE, RED, GREY, BLUE = (0.2, 0.75, 0.3, 1.0), (1.0, 0.6, 0.1, 1.0), (0.9, 0.15, 0.1, 1.0), \
@@ -171,10 +177,8 @@ class MachineView:
     # -- derived --------------------------------------------------------------------------------
     def _truth_rpy(self) -> tuple[float, float, float]:
         x, y, z, w = self.orientation
-        roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-        pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-        yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-        return roll, pitch, yaw
+        roll, pitch = roll_pitch(SimpleNamespace(x=x, y=y, z=z, w=w))
+        return roll, pitch, math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
     def leg_points(self, i: int) -> np.ndarray | None:
         """Hip, the end of the radial link (above the foot, at hip height) and the foot, body frame,

@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .scene import BLUE, FORCE_SCALE, GREEN, RED, MachineView, update_from, view_channels
+from .scene import BLUE, FORCE_SCALE, GREEN, RED, STATE_TOPICS, MachineView, update_from, view_channels
 
 __all__ = ['scene_from_bag', 'render']
 
-_BAG_TOPICS = {'/sim/truth/odom', '/body/state', '/diagnostics'}
-_LEG_TOPICS = {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
 
 
 def scene_from_bag(bag, out, p: dict, period: float = 0.1, still_at: float | None = None, still=None) -> int:
@@ -42,7 +40,7 @@ def scene_from_bag(bag, out, p: dict, period: float = 0.1, still_at: float | Non
     with foxglove.open_mcap(str(out), context=ctx):
         scene_ch, tf_ch, plot_ch = view_channels(ctx)
         with Reader(pathlib.Path(bag)) as reader:
-            wanted = [c for c in reader.connections if c.topic in _BAG_TOPICS or c.topic in _LEG_TOPICS]
+            wanted = [c for c in reader.connections if c.topic in STATE_TOPICS or c.topic == '/diagnostics']
             for conn, stamp, raw in reader.messages(connections=wanted):
                 topic = conn.topic
                 if topic == '/diagnostics' and view.terrain is None:

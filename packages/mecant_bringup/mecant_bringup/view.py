@@ -40,12 +40,11 @@ from rclpy.serialization import deserialize_message
 
 from .bagtypes import typestore
 from .recorder import get_message
-from .scene import MachineView, update_from, view_channels
+from .scene import STATE_TOPICS, MachineView, update_from, view_channels
 
 __all__ = ['ViewBridge', 'ViewClient', 'SCENE_TOPICS', 'start_view', 'address', 'layout_topics']
 
 SCENE_TOPICS = ('/scene', '/tf', '/view/attitude', '/view/feet')
-_STATE = {'/sim/truth/odom', '/body/state'} | {f'/leg_{i}/{k}' for i in range(1, 7) for k in ('state', 'command')}
 
 
 class ViewBridge:
@@ -109,7 +108,7 @@ class ViewBridge:
         """Subscribe to the ROS topics a viewer needs now, and to no other."""
         watched = self.watched
         for topic, (ch, cls) in self.channels.items():
-            need = ch.has_sinks() or (watched and topic in _STATE)
+            need = ch.has_sinks() or (watched and topic in STATE_TOPICS)
             if need and topic not in self._subs:
                 qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
                 self._subs[topic] = self.node.create_subscription(
@@ -125,7 +124,7 @@ class ViewBridge:
         if ch.has_sinks():
             ch.log(bytes(raw), log_time=self._now())
             self.forwarded += 1
-        if topic in _STATE:
+        if topic in STATE_TOPICS:
             self._latest[topic] = (cls, raw)       # deserialized at the next scene, the latest only
 
     def publish_scene(self) -> None:
