@@ -58,8 +58,7 @@ def start_graph(scenario: str, duration: float, *, seed: int = 0, real_time_fact
     procs['sim'] = subprocess.Popen(
         [*_module('mecant_sim.node'), '--ros-args', '-p', f'scenario:={scenario}', '-p', f'seed:={seed}',
          '-p', f'real_time_factor:={real_time_factor}', '-p', f'duration:={float(duration)}',
-         '-p', f'gui:={str(gui).lower()}',
-         '-p', 'sim.clock_period:=0.005', *args[2:]],   # 200 Hz /clock: every process pays for every tick
+         '-p', f'gui:={str(gui).lower()}', *args[2:]],
         env=env, stdout=out, stderr=out)
     if lease is not None:
         _leases[id(procs)] = lease

@@ -48,6 +48,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .jit import njit
+
 __all__ = ['ActuatorParams', 'HydraulicModel', 'HydraulicState', 'quantize', 'chamber_rates', 'AXES']
 
 AXES = ('horizontal', 'vertical', 'rotary')
@@ -196,15 +198,13 @@ class HydraulicModel:
         returns the force passed to the load through the leg spring.
         """
         a, s = self.params, self.state
-        u = np.clip(np.asarray(voltage, float), -a.voltage_limit, a.voltage_limit)
-        u = np.sign(u) * np.maximum(np.abs(u) - a.deadzone, 0.0)
+        n = a.n
         x, v, pa, pb = s.x.copy(), s.v.copy(), s.pa.copy(), s.pb.copy()
-        flow = self._kernel(dt, u, np.broadcast_to(np.asarray(x_load, float), x.shape).copy(),
-                    np.broadcast_to(np.asarray(v_load, float), x.shape).copy(), s.ps, x, v, pa, pb,
-                    self._table, self._shared)
-        ps = self._supply(dt, flow)
-        self.state = HydraulicState(x, v, pa, pb, ps, flow)
-        return self.leg_force(x_load, v_load)
+        force = np.empty(n)
+        flow = self._kernel(dt, _vector(voltage, n), _vector(x_load, n), _vector(v_load, n), s.ps, x, v, pa, pb,
+                            force, self._table, self._shared)
+        self.state = HydraulicState(x, v, pa, pb, self._supply(dt, flow), flow)
+        return force
 
     def _supply(self, dt: float, demand: float) -> float:
         """Pump + accumulator, implicit Euler: C p' = Q_pump(p) - demand."""
@@ -221,24 +221,24 @@ class HydraulicModel:
 # -- the kernel: scalar code per actuator, compiled by numba when available --
 _COLUMNS = ('area_a', 'area_b', 'lo', 'hi', 'k_f', 'coulomb', 'stiction', 'viscous', 'mass', 'k_leg', 'c_leg',
             'hose_c')
-_SHARED = ('underlap', 'leakage', 'bulk', 'hose_volume', 'vapour', 'max_pressure', 'v_stick')
+_SHARED = ('underlap', 'leakage', 'bulk', 'hose_volume', 'vapour', 'max_pressure', 'v_stick', 'voltage_limit',
+           'deadzone')
 
 
-def _njit(fn):
-    try:
-        import numba
-    except ImportError:  # pragma: no cover - plain Python: same results, ~10x slower
-        return fn
-    return numba.njit(cache=True, fastmath=False)(fn)
+def _vector(value, n: int) -> np.ndarray:
+    """``value`` as a contiguous float array of length ``n`` (scalars broadcast; arrays as they are)."""
+    if isinstance(value, np.ndarray) and value.shape == (n,) and value.dtype == np.float64:
+        return value
+    return np.broadcast_to(np.asarray(value, float), (n,)).copy()
 
 
-@_njit
+@njit
 def _root(dp):
     """Signed square root with a 1 bar laminar core: dp / (dp^2 + d0^2)^(1/4)."""
     return dp / math.sqrt(math.sqrt(dp * dp + LAMINAR_DP * LAMINAR_DP))
 
 
-@_njit
+@njit
 def _deriv(x, v, pa, pb, u, ps, xl, vl, c, sh):
     """d/dt (x, v, p_a, p_b) and the supply flow of one actuator (Eq. 62-69)."""
     area_a, area_b, lo, hi, k_f, coulomb, stiction, viscous, mass, k_leg, c_leg, hose_c = (
@@ -268,20 +268,26 @@ def _deriv(x, v, pa, pb, u, ps, xl, vl, c, sh):
     return v, acc, dpa, dpb, in_a + in_b
 
 
-@_njit
-def _rk4(dt, u, xl, vl, ps, x, v, pa, pb, table, shared):
-    """One classical RK4 step of every actuator in place; returns the supply flow."""
+@njit
+def _rk4(dt, voltage, xl, vl, ps, x, v, pa, pb, force, table, shared):
+    """One classical RK4 step of every actuator in place (valve amplifier: clip to the voltage limit,
+    then the dead zone), ``force`` the leg-spring force after it; returns the supply flow."""
     total = 0.0
+    limit, deadzone = shared[7], shared[8]
     for i in range(x.shape[0]):
         c = table[i]
+        u = min(max(voltage[i], -limit), limit)
+        w = abs(u) - deadzone
+        w = w if w > 0.0 else 0.0
+        u = w if u > 0.0 else (-w if u < 0.0 else 0.0)
         x0, v0, a0, b0 = x[i], v[i], pa[i], pb[i]
-        k1 = _deriv(x0, v0, a0, b0, u[i], ps, xl[i], vl[i], c, shared)
+        k1 = _deriv(x0, v0, a0, b0, u, ps, xl[i], vl[i], c, shared)
         k2 = _deriv(x0 + 0.5 * dt * k1[0], v0 + 0.5 * dt * k1[1], a0 + 0.5 * dt * k1[2], b0 + 0.5 * dt * k1[3],
-                    u[i], ps, xl[i], vl[i], c, shared)
+                    u, ps, xl[i], vl[i], c, shared)
         k3 = _deriv(x0 + 0.5 * dt * k2[0], v0 + 0.5 * dt * k2[1], a0 + 0.5 * dt * k2[2], b0 + 0.5 * dt * k2[3],
-                    u[i], ps, xl[i], vl[i], c, shared)
+                    u, ps, xl[i], vl[i], c, shared)
         k4 = _deriv(x0 + dt * k3[0], v0 + dt * k3[1], a0 + dt * k3[2], b0 + dt * k3[3],
-                    u[i], ps, xl[i], vl[i], c, shared)
+                    u, ps, xl[i], vl[i], c, shared)
         xn = x0 + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
         vn = v0 + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
         lo, hi = c[2], c[3]
@@ -291,6 +297,7 @@ def _rk4(dt, u, xl, vl, ps, x, v, pa, pb, table, shared):
         v[i] = vn
         pa[i] = min(max(a0 + dt / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]), shared[4]), shared[5])
         pb[i] = min(max(b0 + dt / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]), shared[4]), shared[5])
+        force[i] = c[9] * (x[i] - xl[i]) + c[10] * (v[i] - vl[i])     # leg_force (Fig. 38)
         total += (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]) / 6.0
     return total
 

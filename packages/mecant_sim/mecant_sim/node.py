@@ -102,6 +102,7 @@ class SimulatorNode(Node):
                            for i in LEGS}
         self.sink_pub = self.create_publisher(Float64MultiArray, '/sim/truth/sinkage', data_qos)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._outgoing()
         command_qos = lockstep_qos() if self.lockstep else QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         for i in LEGS:
             self.create_subscription(ValveCommand, f'leg_{i}/valve_command', lambda m, i=i: self.on_valve(i, m),
@@ -168,6 +169,7 @@ class SimulatorNode(Node):
     def _srv_reset(self, req, res):
         try:
             self.sim.reset(req.scenario or None, int(req.seed))
+            self._outgoing()
             res.success, res.message = True, f'scenario {self.sim.scenario.name!r}, seed {req.seed}'
         except (ScenarioError, ValueError) as exc:
             res.success, res.message = False, str(exc)
@@ -198,14 +200,14 @@ class SimulatorNode(Node):
         if t == self._published:
             return
         self._published = t
-        stamp = time_msg(t)
-        if t % self.clock_ns == 0:
-            self.clock_pub.publish(Clock(clock=stamp))
         k = self.sample.index(t)
+        if k is None and t % self.clock_ns:
+            return
+        stamp = time_msg(t)
+        self._clock_msg.clock = stamp
+        self.clock_pub.publish(self._clock_msg)
         if k is None:
             return
-        if t % self.clock_ns:
-            self.clock_pub.publish(Clock(clock=stamp))
         self.publish_sensors(stamp)
         self.sim.draw_forces()
         if k % 100 == 0:
@@ -289,21 +291,34 @@ class SimulatorNode(Node):
             self._publish_instant()
             self.sim.step(1)
 
+    def _outgoing(self) -> None:
+        """The messages of a sample instant, built once: each sample refills them (publishing
+        serialises a message at once, so one object serves every instant)."""
+        n = self.sim.noise
+        self._leg_msgs = {i: LegSensors(leg_id=i, header=Header(frame_id=f'leg_{i}')) for i in LEGS}
+        ni, ng = n['inclinometer'], n['gyro']
+        self._imu_msg = Imu(header=Header(frame_id='base_link'),
+                            orientation_covariance=[ni ** 2, 0, 0, 0, ni ** 2, 0, 0, 0, 1e6],    # yaw unknown
+                            angular_velocity_covariance=[ng ** 2, 0, 0, 0, ng ** 2, 0, 0, 0, ng ** 2])
+        self._odom_msg = Odometry(header=Header(frame_id='world'), child_frame_id='base_link')
+        self._force_msgs = {i: WrenchStamped(header=Header(frame_id='base_link')) for i in LEGS}
+        self._sink_msg = Float64MultiArray()
+        self._sink_msg.layout.dim = [MultiArrayDimension(label='leg', size=6, stride=6)]
+        self._clock_msg = Clock()
+
     def publish_sensors(self, stamp):
         for i, s in zip(LEGS, self.sim.sensors()):
-            m = LegSensors(leg_id=i, position=s.position.tolist(), velocity=s.velocity.tolist(),
-                           pressure_a=s.pressure_a.tolist(), pressure_b=s.pressure_b.tolist(),
-                           supply_pressure=s.supply)
-            m.header = Header(stamp=stamp, frame_id=f'leg_{i}')
+            m = self._leg_msgs[i]
+            m.header.stamp = stamp
+            m.position, m.velocity, m.pressure_a, m.pressure_b = s.position, s.velocity, s.pressure_a, s.pressure_b
+            m.supply_pressure = s.supply
             self.sensor_pubs[i].publish(m)
         imu = self.sim.imu(self.p['sim.sensor_period'])
-        m = Imu(header=Header(stamp=stamp, frame_id='base_link'))
+        m = self._imu_msg
+        m.header.stamp = stamp
         o = m.orientation
         o.x, o.y, o.z, o.w = quaternion_from_roll_pitch(imu.roll, imu.pitch)
-        ni, ng = self.sim.noise['inclinometer'], self.sim.noise['gyro']
-        m.orientation_covariance = [ni ** 2, 0, 0, 0, ni ** 2, 0, 0, 0, 1e6]    # yaw unknown
         m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z = imu.rate.tolist()
-        m.angular_velocity_covariance = [ng ** 2, 0, 0, 0, ng ** 2, 0, 0, 0, ng ** 2]
         a = m.linear_acceleration
         a.x, a.y, a.z = imu.specific_force.tolist()
         self.imu_pub.publish(m)
@@ -311,7 +326,8 @@ class SimulatorNode(Node):
 
     def publish_truth(self, stamp):
         tr = self.sim.truth()
-        od = Odometry(header=Header(stamp=stamp, frame_id='world'), child_frame_id='base_link')
+        od = self._odom_msg
+        od.header.stamp = stamp
         pose = od.pose.pose
         pose.position.x, pose.position.y, pose.position.z = tr.position.tolist()
         pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = tr.orientation.tolist()
@@ -319,13 +335,13 @@ class SimulatorNode(Node):
         tw.linear.x, tw.linear.y, tw.linear.z = tr.velocity.tolist()
         tw.angular.x, tw.angular.y, tw.angular.z = tr.angular_velocity.tolist()
         self.odom_pub.publish(od)
-        for i in LEGS:
-            w = WrenchStamped(header=Header(stamp=stamp, frame_id='base_link'))
-            w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = tr.foot_force[i - 1].tolist()
+        for i, force in zip(LEGS, tr.foot_force.tolist()):
+            w = self._force_msgs[i]
+            w.header.stamp = stamp
+            w.wrench.force.x, w.wrench.force.y, w.wrench.force.z = force
             self.force_pubs[i].publish(w)
-        sink = Float64MultiArray(data=tr.sinkage.tolist())
-        sink.layout.dim = [MultiArrayDimension(label='leg', size=6, stride=6)]
-        self.sink_pub.publish(sink)
+        self._sink_msg.data = tr.sinkage.tolist()
+        self.sink_pub.publish(self._sink_msg)
 
     def _measure_pace(self) -> None:
         """The achieved real-time factor (``achieved``), over windows of a second of wall time."""

@@ -11,7 +11,8 @@ so several run side by side in one process. Each physics step (1 ms):
    applied as joint efforts through the magnification (F_joint = F / K);
 3. compute each foot's ground force from :mod:`mecant_sim.terrain` (soil,
    supports, holes, slip) and apply it to the foot link;
-4. step PyBullet.
+4. step PyBullet (testing the body box against the ground only while it is
+   near: far apart the test finds nothing and costs half of a step).
 
 Sensors (:meth:`sensors`, 100 Hz) give what the leg computers and the
 inclinometer gave: piston positions and speeds, chamber and supply pressures
@@ -21,6 +22,7 @@ evaluation-only values (pose, twist, foot forces, sinkage).
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -32,11 +34,13 @@ from mecant_config import kinematics as K
 
 from .hydraulics import ActuatorParams, HydraulicModel, quantize
 from .scenario import Scenario, load_scenario
-from .terrain import FootContact
+from .terrain import SINKAGE, feet_forces
 
 __all__ = ['Simulation', 'LegSample', 'ImuSample', 'Truth', 'quaternion_from_roll_pitch']
 
 LINK_MASS_SHARE = (0.5, 0.33, 0.17)   # leg mass on the yaw, radial and vertical links. est.
+BELLY_TEST_MARGIN = 0.15              # [m] the box is tested against the ground within this of its top,
+BELLY_TEST_EVERY = 10                 # looked at every 10 physics steps (10 ms: the body falls < 0.15 m in it)
 
 
 @dataclass(frozen=True)
@@ -110,11 +114,12 @@ class Simulation:
         self.terrain = s.terrain
         self.t = 0.0
         self.steps = 0                         # physics steps since the reset: t_ns = steps x dt
-        self.contacts = [FootContact() for _ in range(6)]
+        self.contact_state = np.zeros((6, 9))   # the six feet's FootContact.state rows
         self.foot_force = np.zeros((6, 3))
         self.pushes: list[tuple[np.ndarray, np.ndarray, float]] = []   # (force, offset, until)
-        self.voltage = np.zeros(18)            # what the DA converters hold
+        self.voltage = np.zeros(18)            # what the DA converters hold (quantised)
         self.stamp = np.full(18, -np.inf)      # when each was written
+        self._oldest = -np.inf                 # the oldest of them
         self.pending: list[tuple[float, int, np.ndarray]] = []   # (due, leg index, voltages) delayed writes
         self.incl = None
         self._build()
@@ -177,6 +182,39 @@ class Simulation:
         self._place_legs(start[2])
         self._build_sledge(start)
         self._debug = {}
+        self._bind_step_calls()
+        t = self.terrain
+        self._ground = t.arrays()
+        top = max([0.0 if t.grid is None else float(t.grid.max())]
+                  + [patch.height for patch in t.patches if patch.kind == 'support'])
+        self._belly_top = top + BELLY_TEST_MARGIN
+        self._belly_tested = True
+        half = size / 2
+        self._box = (box_z, half[0], half[1], half[2])
+
+    def _bind_step_calls(self):
+        """The PyBullet calls of a physics step, bound to this client once (``BulletClient`` builds a
+        partial at every attribute access)."""
+        bind = lambda fn, *args, **kw: functools.partial(fn, *args, physicsClientId=self.bc._client, **kw)  # noqa: E731
+        self._joint_states = bind(pybullet.getJointStates, self.body, self.joints)
+        self._efforts = bind(pybullet.setJointMotorControlArray, self.body, self.joints, pybullet.TORQUE_CONTROL)
+        self._foot_states = bind(pybullet.getLinkStates, self.body, self.feet, computeLinkVelocity=1)
+        self._base_pose = bind(pybullet.getBasePositionAndOrientation, self.body)
+        self._push = bind(pybullet.applyExternalForce, self.body)
+        self._step_physics = bind(pybullet.stepSimulation)
+
+    def _test_belly(self):
+        """Let PyBullet test the body box against the ground only while its lowest corner is within
+        ``BELLY_TEST_MARGIN`` of the highest ground (far apart the test finds nothing; the box cannot
+        cover the margin in ``BELLY_TEST_EVERY`` steps unless falling faster than 15 m/s)."""
+        (_, _, z), (qx, qy, qz, qw) = self._base_pose()
+        zc, hx, hy, hz = self._box
+        r20, r21, r22 = 2.0 * (qx * qz - qw * qy), 2.0 * (qy * qz + qw * qx), 1.0 - 2.0 * (qx * qx + qy * qy)
+        lowest = z + r22 * zc - (abs(r20) * hx + abs(r21) * hy + abs(r22) * hz)
+        near = lowest < self._belly_top
+        if near != self._belly_tested:
+            self.bc.setCollisionFilterPair(self.body, self.ground, -1, -1, int(near))
+            self._belly_tested = near
 
     def _build_ground(self):
         bc, t = self.bc, self.terrain
@@ -250,8 +288,10 @@ class Simulation:
     def set_valves(self, leg: int, voltage) -> None:
         """Leg ``leg`` (1..6) writes its valves now: vertical at once, the others ``valve_delay`` later."""
         i = leg - 1
-        v = np.asarray(voltage, float)
+        a = self.hydraulics.params
+        v = quantize(voltage, a.da_bits, a.voltage_limit)
         self.voltage[3 * i + 1], self.stamp[3 * i + 1] = v[1], self.t
+        self._oldest = self.stamp.min()
         delay = self.p['sim.valve_delay']
         if delay <= 0:
             self._write(i, v, self.t)
@@ -261,6 +301,7 @@ class Simulation:
     def _write(self, i: int, v: np.ndarray, t: float):
         for k in (0, 2):
             self.voltage[3 * i + k], self.stamp[3 * i + k] = v[k], t
+        self._oldest = self.stamp.min()
 
     def release_support(self, leg: int) -> str:
         """Take away the support under leg ``leg`` (fork lift, 6.2); returns the patch name."""
@@ -271,6 +312,7 @@ class Simulation:
             if patch.kind == 'support' and not patch.released and (
                     patch.contains(foot[0], foot[1]) or self.scenario.support_legs.get(leg) == patch.name):
                 patch.released = True
+                self._ground = self.terrain.arrays()
                 return patch.name
         raise ValueError(f'leg_id: no releasable support under leg {leg}')
 
@@ -281,6 +323,7 @@ class Simulation:
         if not (math.isfinite(scale) and 0.01 <= scale <= 100.0):
             raise ValueError(f'value: stiffness scale {scale!r} outside [0.01, 100]')
         patch.scale = scale
+        self._ground = self.terrain.arrays()
 
     def apply_push(self, force, offset, duration: float) -> None:
         """External force on the body (world frame, applied at ``offset`` in the body frame).
@@ -300,29 +343,27 @@ class Simulation:
             self._step()
 
     def _step(self):
-        bc, dt = self.bc, self.dt
+        dt = self.dt
         while self.pending and self.pending[0][0] <= self.t + 1e-12:
             _, i, v = self.pending.pop(0)
             self._write(i, v, self.t)
-        states = bc.getJointStates(self.body, self.joints)
-        q = np.fromiter((s[0] for s in states), float, 18)
-        qd = np.fromiter((s[1] for s in states), float, 18)
+        states = self._joint_states()
         # joints (alpha, p_r, p_z) per leg -> pistons (s_r, s_v, alpha)
-        x_load = (q[self._to_piston] - self._offset) * self._inv_scale
-        v_load = qd[self._to_piston] * self._inv_scale
-        u = self.voltage_now()
-        f = self.hydraulics.step(dt, u, x_load, v_load)
-        efforts = (f * self._inv_scale)[self._to_joint]
-        bc.setJointMotorControlArray(self.body, self.joints, pybullet.TORQUE_CONTROL, forces=efforts.tolist())
-        links = bc.getLinkStates(self.body, self.feet, computeLinkVelocity=1)
-        radius = self.p['leg.foot_radius']
-        for i, ls in enumerate(links):
-            force = self.terrain.contact_force(self.contacts[i], ls[4], ls[6], dt, radius)
-            self.foot_force[i] = force
+        x_load = (np.array([s[0] for s in states])[self._to_piston] - self._offset) * self._inv_scale
+        v_load = np.array([s[1] for s in states])[self._to_piston] * self._inv_scale
+        f = self.hydraulics.step(dt, self.voltage_now(), x_load, v_load)
+        self._efforts(forces=((f * self._inv_scale)[self._to_joint]).tolist())
+        feet = self._foot_states()
+        motion = np.array([ls[4] + ls[6] for ls in feet])      # world position, velocity
+        feet_forces(motion[:, :3], motion[:, 3:], self.contact_state, self.p['leg.foot_radius'], *self._ground,
+                    self.foot_force)
+        for link, ls, force in zip(self.feet, feet, self.foot_force.tolist()):
             if force[2] or force[0] or force[1]:
-                bc.applyExternalForce(self.body, self.feet[i], force, ls[4], pybullet.WORLD_FRAME)
+                self._push(link, force, ls[4], pybullet.WORLD_FRAME)
         self._apply_push_and_rope()
-        bc.stepSimulation()
+        if self.steps % BELLY_TEST_EVERY == 0:
+            self._test_belly()
+        self._step_physics()
         self.t += dt
         self.steps += 1
 
@@ -332,10 +373,12 @@ class Simulation:
         return self.steps * self.dt_ns
 
     def voltage_now(self) -> np.ndarray:
-        """Valve voltages after the DA converters; a valve without a fresh command is closed."""
-        a = self.hydraulics.params
-        live = (self.t - self.stamp) <= self.p['sim.valve_timeout']
-        return np.where(live, quantize(self.voltage, a.da_bits, a.voltage_limit), 0.0)
+        """Valve voltages after the DA converters; a valve without a fresh command is closed (read only:
+        with every command fresh, this is the converters' own array)."""
+        timeout = self.p['sim.valve_timeout']
+        if self.t - self._oldest <= timeout:
+            return self.voltage
+        return np.where((self.t - self.stamp) <= timeout, self.voltage, 0.0)
 
     def _apply_push_and_rope(self):
         bc = self.bc
@@ -364,18 +407,23 @@ class Simulation:
 
     def sensors(self) -> list[LegSample]:
         """What each leg computer reads now (noisy, with pump ripple, 5.2)."""
-        s, n, rng = self.hydraulics.state, self.noise, self.rng
+        s, n = self.hydraulics.state, self.noise
+        # per leg 13 draws: position, velocity, p_a, p_b (3 each), supply
+        z = self.rng.standard_normal(78).reshape(6, 13)
+        z[:, :3] *= n['position']
+        z[:, 3:6] *= n['velocity']
+        z[:, 6:] *= n['pressure']
+        ripple = [self._ripple(k) for k in range(37)]
         out = []
         for i in range(6):
             sl = slice(3 * i, 3 * i + 3)
             # the ripple reaches each chamber with its own phase and a third of the amplitude
-            ripple = np.array([self._ripple(1 + 6 * i + k) for k in range(6)]) / 3.0
+            chamber = np.array(ripple[1 + 6 * i:7 + 6 * i]) / 3.0
+            zi = z[i]
             out.append(LegSample(
-                position=s.x[sl] + rng.normal(0, n['position'], 3),
-                velocity=s.v[sl] + rng.normal(0, n['velocity'], 3),
-                pressure_a=s.pa[sl] + ripple[:3] + rng.normal(0, n['pressure'], 3),
-                pressure_b=s.pb[sl] + ripple[3:] + rng.normal(0, n['pressure'], 3),
-                supply=float(s.ps + self._ripple(0) + rng.normal(0, n['pressure']))))
+                position=s.x[sl] + zi[:3], velocity=s.v[sl] + zi[3:6],
+                pressure_a=s.pa[sl] + chamber[:3] + zi[6:9], pressure_b=s.pb[sl] + chamber[3:] + zi[9:12],
+                supply=float(s.ps + ripple[0] + zi[12])))
         return out
 
     def imu(self, period: float) -> ImuSample:
@@ -405,7 +453,7 @@ class Simulation:
         feet = np.array([ls[4] for ls in bc.getLinkStates(self.body, self.feet)])
         roll, pitch, _ = bc.getEulerFromQuaternion(orn)
         return Truth(np.array(pos), np.array(orn), np.array(lin), np.array(ang), self.foot_force @ rot, feet,
-                     np.array([c.sinkage for c in self.contacts]), roll, pitch, pos[2])
+                     self.contact_state[:, SINKAGE].copy(), roll, pitch, pos[2])
 
     def draw_forces(self):
         """GUI: a line per foot along its ground force (1 m per 5 kN)."""

@@ -14,6 +14,10 @@ of an elasto-plastic soil law:
   ``z_p`` deep; plus a damping term while in contact.
 
 A rigid floor is the limit ``k_plastic = k_elastic = floor_stiffness``.
+
+The per-foot arithmetic is scalar kernels over arrays (:func:`Terrain.arrays`,
+``FootContact.state``), compiled by numba (:mod:`mecant_sim.jit`):
+:func:`feet_forces` serves the six feet of a physics step in one call.
 Pure numpy.
 """
 from __future__ import annotations
@@ -23,13 +27,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ['Patch', 'Terrain', 'FootContact', 'soil_force']
+from .jit import njit
+
+__all__ = ['Patch', 'Terrain', 'FootContact', 'soil_force', 'feet_forces']
 
 FLOOR_STIFFNESS = 2.0e6   # [N/m] rigid floor penalty (1 mm under a 2 kN foot)
 FLOOR_DAMPING = 2.0e4     # [N s/m]
 TANGENT_STIFFNESS = 1.0e5  # [N/m] stick spring of the friction model
 TANGENT_DAMPING = 2.0e3    # [N s/m]
-ZERO = (0.0, 0.0, 0.0)
+KINDS = ('soil', 'slippery', 'hole', 'support')
+SOIL, SLIPPERY, HOLE, SUPPORT = range(4)
+# columns of Terrain.arrays()'s patch table
+KIND, CX, CY, SX, SY, FRICTION, K_PLASTIC, K_ELASTIC, DAMPING, DEPTH, HEIGHT, RELEASED, SCALE = range(13)
+# FootContact.state: permanent sinkage, footprint (x, y, set), friction anchor (x, y, z, set), sinkage
+Z_P, FOOT_X, FOOT_Y, FOOT_SET, ANCHOR_X, ANCHOR_Y, ANCHOR_Z, ANCHOR_SET, SINKAGE = range(9)
 
 
 @dataclass
@@ -52,7 +63,14 @@ class Patch:
     def contains(self, x: float, y: float) -> bool:
         return abs(x - self.centre[0]) <= self.size[0] / 2 and abs(y - self.centre[1]) <= self.size[1] / 2
 
+    def row(self) -> list[float]:
+        """The patch as a row of the kernels' table (columns ``KIND`` .. ``SCALE``)."""
+        return [KINDS.index(self.kind), self.centre[0], self.centre[1], self.size[0], self.size[1],
+                math.nan if self.friction is None else self.friction, self.k_plastic, self.k_elastic,
+                self.damping, self.depth, self.height, float(self.released), self.scale]
 
+
+@njit
 def soil_force(d: float, ddot: float, z_p: float, k_plastic: float, k_elastic: float,
                damping: float) -> tuple[float, float]:
     """Normal force and new permanent sinkage for penetration ``d`` (elasto-plastic law)."""
@@ -66,14 +84,21 @@ def soil_force(d: float, ddot: float, z_p: float, k_plastic: float, k_elastic: f
     return max(0.0, elastic + damping * ddot), z_p
 
 
-@dataclass
 class FootContact:
-    """Per-foot contact memory: footprint, permanent sinkage, friction anchor."""
+    """Per-foot contact memory: footprint, permanent sinkage, friction anchor (a row of
+    ``state``, columns ``Z_P`` .. ``SINKAGE``; the simulator's six rows are one array)."""
 
-    z_p: float = 0.0
-    footprint: tuple[float, float] | None = None
-    anchor: tuple[float, float, float] | None = None
-    sinkage: float = 0.0            # current depth below the undisturbed surface [m]
+    def __init__(self, state: np.ndarray | None = None):
+        self.state = np.zeros(9) if state is None else state
+
+    @property
+    def z_p(self) -> float:
+        return float(self.state[Z_P])
+
+    @property
+    def sinkage(self) -> float:
+        """Current depth below the undisturbed surface [m] (the footprint's, in the air)."""
+        return float(self.state[SINKAGE])
 
 
 @dataclass
@@ -92,90 +117,133 @@ class Terrain:
                 return p
         raise KeyError(f'patch: no patch named {name!r} (have: {", ".join(p.name for p in self.patches)})')
 
+    def arrays(self) -> tuple:
+        """The terrain as the kernels take it: (grid (0 x 0 without one), grid origin and step,
+        patch table, friction). A copy: take it again after a patch changes."""
+        grid = np.zeros((0, 0)) if self.grid is None else np.ascontiguousarray(self.grid, float)
+        table = np.array([p.row() for p in self.patches], float).reshape(-1, 13)
+        return grid, np.array([*self.grid_origin, self.grid_step], float), table, float(self.friction)
+
     def base_height(self, x: float, y: float) -> float:
         """Undisturbed rigid ground height under (x, y), before supports and soil."""
-        h = 0.0
-        if self.grid is not None:
-            gx = (x - self.grid_origin[0]) / self.grid_step
-            gy = (y - self.grid_origin[1]) / self.grid_step
-            rows, cols = self.grid.shape
-            if 0 <= gx < cols - 1 and 0 <= gy < rows - 1:
-                i, j = int(gy), int(gx)
-                fx, fy = gx - j, gy - i
-                g = self.grid
-                h = ((1 - fx) * (1 - fy) * g[i, j] + fx * (1 - fy) * g[i, j + 1]
-                     + (1 - fx) * fy * g[i + 1, j] + fx * fy * g[i + 1, j + 1])
-        for p in self.patches:
-            if p.kind == 'hole' and p.contains(x, y):
-                h -= p.depth
-        return h
+        return _base_height(x, y, *self.arrays()[:3])
 
     def surface(self, x: float, y: float) -> tuple[float, Patch | None, float]:
         """(height, soil patch or None, friction) of the ground a foot at (x, y) meets."""
-        h, soil, mu = self.base_height(x, y), None, self.friction
-        for p in self.patches:
-            if not p.contains(x, y):
-                continue
-            if p.kind == 'support' and not p.released:
-                h = max(h, p.height)
-                soil = None
-            elif p.kind == 'soil':
-                soil = p
-            if p.friction is not None:
-                mu = p.friction
-        return h, soil, mu
+        h, soil, mu = _surface(x, y, *self.arrays())
+        return h, None if soil < 0 else self.patches[soil], mu
 
-    def normal(self, x: float, y: float, eps: float = 0.05) -> tuple[float, float, float]:
+    def normal(self, x: float, y: float) -> tuple[float, float, float]:
         """Ground normal from the heightfield slope (the floor's z otherwise)."""
-        if self.grid is None:
-            return (0.0, 0.0, 1.0)
-        dx = (self.base_height(x + eps, y) - self.base_height(x - eps, y)) / (2 * eps)
-        dy = (self.base_height(x, y + eps) - self.base_height(x, y - eps)) / (2 * eps)
-        n = math.sqrt(dx * dx + dy * dy + 1.0)
-        return (-dx / n, -dy / n, 1.0 / n)
+        return _normal(x, y, *self.arrays()[:3])
 
     def contact_force(self, c: FootContact, pos, vel, dt: float, radius: float = 0.1) -> tuple[float, float, float]:
-        """Force of the ground on a foot at ``pos`` moving at ``vel`` (world frame) [N].
+        """Force of the ground on a foot at ``pos`` moving at ``vel`` (world frame) [N]."""
+        return _contact(c.state, *map(float, pos), *map(float, vel), radius, *self.arrays())
 
-        Plain float arithmetic: this runs for six feet every millisecond.
-        """
-        x, y, z = pos
-        h, soil, mu = self.surface(x, y)
-        nx, ny, nz = (0.0, 0.0, 1.0) if self.grid is None else self.normal(x, y)
-        d = h - z                                   # penetration below the undisturbed surface
-        if soil is not None and c.footprint is not None and math.hypot(x - c.footprint[0], y - c.footprint[1]) > radius:
-            c.z_p = 0.0                              # a fresh spot: no footprint yet
-        if d <= 0.0 or (soil is not None and d <= c.z_p):
-            c.anchor = None
-            c.sinkage = 0.0 if soil is None else c.z_p    # the footprint left under the foot
-            return ZERO
-        vx, vy, vz = vel
-        vn = vx * nx + vy * ny + vz * nz
-        if soil is None:
-            fn = max(0.0, FLOOR_STIFFNESS * d - FLOOR_DAMPING * vn)
-        else:
-            fn, c.z_p = soil_force(d, -vn, c.z_p, soil.k_plastic * soil.scale, soil.k_elastic * soil.scale,
-                                   soil.damping)
-            c.footprint = (x, y)
-        c.sinkage = d
-        if fn <= 0.0:
-            c.anchor = None
-            c.sinkage = c.z_p if soil is not None else 0.0
-            return ZERO
-        # friction: a stick spring to an anchor that slides when it would exceed mu * Fn
-        if c.anchor is None:
-            c.anchor = (x, y, z)
-        ox, oy, oz = x - c.anchor[0], y - c.anchor[1], z - c.anchor[2]
-        on = ox * nx + oy * ny + oz * nz
-        ox, oy, oz = ox - on * nx, oy - on * ny, oz - on * nz
-        tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
-        fx = -TANGENT_STIFFNESS * ox - TANGENT_DAMPING * tx
-        fy = -TANGENT_STIFFNESS * oy - TANGENT_DAMPING * ty
-        fz = -TANGENT_STIFFNESS * oz - TANGENT_DAMPING * tz
-        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-        limit = mu * fn
-        if norm > limit:                            # slip: the anchor slides with the foot
-            k = limit / norm
-            fx, fy, fz = fx * k, fy * k, fz * k
-            c.anchor = (x + fx / TANGENT_STIFFNESS, y + fy / TANGENT_STIFFNESS, z + fz / TANGENT_STIFFNESS)
-        return (fn * nx + fx, fn * ny + fy, fn * nz + fz)
+
+@njit
+def _inside(row, x, y):
+    return abs(x - row[CX]) <= row[SX] / 2 and abs(y - row[CY]) <= row[SY] / 2
+
+
+@njit
+def _base_height(x, y, grid, meta, table):
+    """Undisturbed rigid ground height: the heightfield (bilinear) less the holes."""
+    h = 0.0
+    rows, cols = grid.shape
+    if rows > 0:
+        gx = (x - meta[0]) / meta[2]
+        gy = (y - meta[1]) / meta[2]
+        if 0 <= gx and gx < cols - 1 and 0 <= gy and gy < rows - 1:
+            i, j = int(gy), int(gx)
+            fx, fy = gx - j, gy - i
+            h = ((1 - fx) * (1 - fy) * grid[i, j] + fx * (1 - fy) * grid[i, j + 1]
+                 + (1 - fx) * fy * grid[i + 1, j] + fx * fy * grid[i + 1, j + 1])
+    for k in range(table.shape[0]):
+        if table[k, KIND] == HOLE and _inside(table[k], x, y):
+            h -= table[k, DEPTH]
+    return h
+
+
+@njit
+def _surface(x, y, grid, meta, table, friction):
+    """(height, soil patch index or -1, friction) of the ground a foot at (x, y) meets."""
+    h, soil, mu = _base_height(x, y, grid, meta, table), -1, friction
+    for k in range(table.shape[0]):
+        row = table[k]
+        if not _inside(row, x, y):
+            continue
+        if row[KIND] == SUPPORT and row[RELEASED] == 0.0:
+            h = max(h, row[HEIGHT])
+            soil = -1
+        elif row[KIND] == SOIL:
+            soil = k
+        if not math.isnan(row[FRICTION]):
+            mu = row[FRICTION]
+    return h, soil, mu
+
+
+@njit
+def _normal(x, y, grid, meta, table):
+    if grid.shape[0] == 0:
+        return 0.0, 0.0, 1.0
+    eps = 0.05
+    dx = (_base_height(x + eps, y, grid, meta, table) - _base_height(x - eps, y, grid, meta, table)) / (2 * eps)
+    dy = (_base_height(x, y + eps, grid, meta, table) - _base_height(x, y - eps, grid, meta, table)) / (2 * eps)
+    n = math.sqrt(dx * dx + dy * dy + 1.0)
+    return -dx / n, -dy / n, 1.0 / n
+
+
+@njit
+def _contact(c, x, y, z, vx, vy, vz, radius, grid, meta, table, friction):
+    """Ground force on one foot; updates its contact state ``c`` in place."""
+    h, soil, mu = _surface(x, y, grid, meta, table, friction)
+    nx, ny, nz = _normal(x, y, grid, meta, table)
+    d = h - z                                   # penetration below the undisturbed surface
+    if soil >= 0 and c[FOOT_SET] != 0.0 and math.hypot(x - c[FOOT_X], y - c[FOOT_Y]) > radius:
+        c[Z_P] = 0.0                             # a fresh spot: no footprint yet
+    if d <= 0.0 or (soil >= 0 and d <= c[Z_P]):
+        c[ANCHOR_SET] = 0.0
+        c[SINKAGE] = 0.0 if soil < 0 else c[Z_P]    # the footprint left under the foot
+        return 0.0, 0.0, 0.0
+    vn = vx * nx + vy * ny + vz * nz
+    if soil < 0:
+        fn = max(0.0, FLOOR_STIFFNESS * d - FLOOR_DAMPING * vn)
+    else:
+        s = table[soil]
+        fn, c[Z_P] = soil_force(d, -vn, c[Z_P], s[K_PLASTIC] * s[SCALE], s[K_ELASTIC] * s[SCALE], s[DAMPING])
+        c[FOOT_X], c[FOOT_Y], c[FOOT_SET] = x, y, 1.0
+    c[SINKAGE] = d
+    if fn <= 0.0:
+        c[ANCHOR_SET] = 0.0
+        c[SINKAGE] = c[Z_P] if soil >= 0 else 0.0
+        return 0.0, 0.0, 0.0
+    # friction: a stick spring to an anchor that slides when it would exceed mu * Fn
+    if c[ANCHOR_SET] == 0.0:
+        c[ANCHOR_X], c[ANCHOR_Y], c[ANCHOR_Z], c[ANCHOR_SET] = x, y, z, 1.0
+    ox, oy, oz = x - c[ANCHOR_X], y - c[ANCHOR_Y], z - c[ANCHOR_Z]
+    on = ox * nx + oy * ny + oz * nz
+    ox, oy, oz = ox - on * nx, oy - on * ny, oz - on * nz
+    tx, ty, tz = vx - vn * nx, vy - vn * ny, vz - vn * nz
+    fx = -TANGENT_STIFFNESS * ox - TANGENT_DAMPING * tx
+    fy = -TANGENT_STIFFNESS * oy - TANGENT_DAMPING * ty
+    fz = -TANGENT_STIFFNESS * oz - TANGENT_DAMPING * tz
+    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+    limit = mu * fn
+    if norm > limit:                            # slip: the anchor slides with the foot
+        k = limit / norm
+        fx, fy, fz = fx * k, fy * k, fz * k
+        c[ANCHOR_X], c[ANCHOR_Y], c[ANCHOR_Z] = x + fx / TANGENT_STIFFNESS, y + fy / TANGENT_STIFFNESS, \
+            z + fz / TANGENT_STIFFNESS
+    return fn * nx + fx, fn * ny + fy, fn * nz + fz
+
+
+@njit
+def feet_forces(pos, vel, state, radius, grid, meta, table, friction, out):
+    """Ground force on every foot (rows of ``pos``, ``vel``; world frame) into ``out``; contact
+    ``state`` rows updated in place."""
+    for i in range(pos.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = _contact(state[i], pos[i, 0], pos[i, 1], pos[i, 2],
+                                                   vel[i, 0], vel[i, 1], vel[i, 2], radius, grid, meta, table,
+                                                   friction)
