@@ -33,7 +33,8 @@ from .terrain import Patch, Terrain
 
 __all__ = ['Scenario', 'ScenarioError', 'load_scenario', 'scenario_dir', 'available']
 
-KINDS = {'soil': ('k_plastic', 'k_elastic', 'damping', 'friction'), 'slippery': ('friction',),
+KINDS = {'soil': ('k_plastic', 'k_elastic', 'damping', 'friction', 'cohesion', 'friction_angle', 'unit_weight'),
+         'slippery': ('friction',),
          'hole': ('depth', 'friction'), 'support': ('height', 'leg', 'friction')}
 
 
@@ -128,6 +129,9 @@ def _patch(i: int, d: Any) -> Patch:
         p.k_plastic = _num(f'{where}.k_plastic', d.get('k_plastic'), 1e2, 1e8)
         p.k_elastic = _num(f'{where}.k_elastic', d.get('k_elastic', 10 * p.k_plastic), p.k_plastic, 1e9)
         p.damping = _num(f'{where}.damping', d.get('damping', 0.0), 0.0, 1e6)
+        p.cohesion = _num(f'{where}.cohesion', d.get('cohesion', 0.0), 0.0, 1e6)                 # [Pa]
+        p.friction_angle = _num(f'{where}.friction_angle', d.get('friction_angle', 0.0), 0.0, 50.0)   # [deg]
+        p.unit_weight = _num(f'{where}.unit_weight', d.get('unit_weight', 0.0), 0.0, 3e4)       # [N/m^3]
     elif kind == 'hole':
         p.depth = _num(f'{where}.depth', d.get('depth'), 0.0, 5.0)
     elif kind == 'support':

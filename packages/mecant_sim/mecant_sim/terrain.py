@@ -15,6 +15,26 @@ of an elasto-plastic soil law:
 
 A rigid floor is the limit ``k_plastic = k_elastic = floor_stiffness``.
 
+A soil patch with a strength (cohesion ``c``, friction angle ``phi``, unit
+weight ``gamma``) also holds a sunk foot and can fail under it:
+
+* **lateral grip** (thesis 4.3, Fig. 26: a sunk foot "has a good grip
+  sideways"): the foot's buried face, as wide as the foot, pushes a wedge of
+  soil ahead of it; the passive earth pressure of Rankine,
+  ``sigma_p(z) = gamma z K_p + 2 c sqrt(K_p)``, ``K_p = tan^2(45 deg + phi/2)``,
+  integrated over the sinkage ``d`` gives the bulldozing resistance
+  ``R = b (gamma d^2 K_p / 2 + 2 c d sqrt(K_p))`` (Bekker 1956, Wong,
+  *Theory of Ground Vehicles*, 2.x "bulldozing resistance"), added to the
+  Coulomb limit ``mu F_n`` of the tangential force;
+* **bearing limit**: the plastic envelope is capped by Terzaghi's bearing
+  capacity of a circular footing of the foot's diameter ``B`` buried ``d``,
+  ``q = 1.3 c N_c + gamma d N_q + 0.3 gamma B N_gamma`` over the foot's area,
+  with ``N_q = e^(pi tan phi) K_p``, ``N_c = (N_q - 1) cot phi`` (pi + 2 at
+  phi = 0), ``N_gamma = 2 (N_q + 1) tan phi`` (Prandtl, Reissner, Vesic):
+  a foot loaded beyond it keeps sinking.
+
+A patch without a strength (all three zero) has neither.
+
 The per-foot arithmetic is scalar kernels over arrays (:func:`Terrain.arrays`,
 ``FootContact.state``), compiled by numba (:mod:`mecant_sim.jit`):
 :func:`feet_forces` serves the six feet of a physics step in one call.
@@ -38,7 +58,8 @@ TANGENT_DAMPING = 2.0e3    # [N s/m]
 KINDS = ('soil', 'slippery', 'hole', 'support')
 SOIL, SLIPPERY, HOLE, SUPPORT = range(4)
 # columns of Terrain.arrays()'s patch table
-KIND, CX, CY, SX, SY, FRICTION, K_PLASTIC, K_ELASTIC, DAMPING, DEPTH, HEIGHT, RELEASED, SCALE = range(13)
+KIND, CX, CY, SX, SY, FRICTION, K_PLASTIC, K_ELASTIC, DAMPING, DEPTH, HEIGHT, RELEASED, SCALE, COHESION, \
+    FRICTION_ANGLE, UNIT_WEIGHT = range(16)
 # FootContact.state: permanent sinkage, footprint (x, y, set), friction anchor (x, y, z, set), sinkage
 Z_P, FOOT_X, FOOT_Y, FOOT_SET, ANCHOR_X, ANCHOR_Y, ANCHOR_Z, ANCHOR_SET, SINKAGE = range(9)
 
@@ -59,6 +80,9 @@ class Patch:
     height: float = 0.0             # support top above the floor [m]
     released: bool = False          # support taken away (fork lift, 6.2)
     scale: float = 1.0              # soil stiffness scale (SimEvent SET_SOIL)
+    cohesion: float = 0.0           # soil strength: cohesion c [Pa]
+    friction_angle: float = 0.0     # internal friction angle phi [deg]
+    unit_weight: float = 0.0        # gamma [N/m^3]
 
     def contains(self, x: float, y: float) -> bool:
         return abs(x - self.centre[0]) <= self.size[0] / 2 and abs(y - self.centre[1]) <= self.size[1] / 2
@@ -67,17 +91,19 @@ class Patch:
         """The patch as a row of the kernels' table (columns ``KIND`` .. ``SCALE``)."""
         return [KINDS.index(self.kind), self.centre[0], self.centre[1], self.size[0], self.size[1],
                 math.nan if self.friction is None else self.friction, self.k_plastic, self.k_elastic,
-                self.damping, self.depth, self.height, float(self.released), self.scale]
+                self.damping, self.depth, self.height, float(self.released), self.scale, self.cohesion,
+                self.friction_angle, self.unit_weight]
 
 
 @njit
 def soil_force(d: float, ddot: float, z_p: float, k_plastic: float, k_elastic: float,
-               damping: float) -> tuple[float, float]:
-    """Normal force and new permanent sinkage for penetration ``d`` (elasto-plastic law)."""
+               damping: float, bearing: float = math.inf) -> tuple[float, float]:
+    """Normal force and new permanent sinkage for penetration ``d`` (elasto-plastic law; the
+    envelope capped at the ``bearing`` capacity [N] at this depth)."""
     if d <= z_p:
         return 0.0, z_p
     elastic = k_elastic * (d - z_p)
-    envelope = k_plastic * d
+    envelope = min(k_plastic * d, bearing)
     if elastic > envelope:             # on the virgin curve: the soil yields
         z_p = d - envelope / k_elastic
         elastic = envelope
@@ -121,7 +147,7 @@ class Terrain:
         """The terrain as the kernels take it: (grid (0 x 0 without one), grid origin and step,
         patch table, friction). A copy: take it again after a patch changes."""
         grid = np.zeros((0, 0)) if self.grid is None else np.ascontiguousarray(self.grid, float)
-        table = np.array([p.row() for p in self.patches], float).reshape(-1, 13)
+        table = np.array([p.row() for p in self.patches], float).reshape(-1, UNIT_WEIGHT + 1)
         return grid, np.array([*self.grid_origin, self.grid_step], float), table, float(self.friction)
 
     def base_height(self, x: float, y: float) -> float:
@@ -140,6 +166,24 @@ class Terrain:
     def contact_force(self, c: FootContact, pos, vel, dt: float, radius: float = 0.1) -> tuple[float, float, float]:
         """Force of the ground on a foot at ``pos`` moving at ``vel`` (world frame) [N]."""
         return _contact(c.state, *map(float, pos), *map(float, vel), radius, *self.arrays())
+
+
+@njit
+def soil_strength(row, d, radius):
+    """(bulldozing resistance [N], bearing capacity [N]) of soil patch ``row`` for a foot of
+    ``radius`` sunk ``d`` (module docstring: Rankine, Terzaghi); (0, inf) without a strength."""
+    c, gamma = row[COHESION], row[UNIT_WEIGHT]
+    if c == 0.0 and gamma == 0.0:
+        return 0.0, math.inf
+    t = math.tan(math.radians(row[FRICTION_ANGLE]))
+    k_p = (t + math.sqrt(1.0 + t * t)) ** 2            # tan^2(45 deg + phi / 2)
+    b = 2.0 * radius
+    lateral = b * (0.5 * gamma * d * d * k_p + 2.0 * c * d * math.sqrt(k_p))
+    n_q = math.exp(math.pi * t) * k_p
+    n_c = (n_q - 1.0) / t if t > 1e-9 else math.pi + 2.0
+    n_gamma = 2.0 * (n_q + 1.0) * t
+    q = 1.3 * c * n_c + gamma * d * n_q + 0.3 * gamma * b * n_gamma
+    return lateral, q * math.pi * radius * radius
 
 
 @njit
@@ -208,18 +252,21 @@ def _contact(c, x, y, z, vx, vy, vz, radius, grid, meta, table, friction):
         c[SINKAGE] = 0.0 if soil < 0 else c[Z_P]    # the footprint left under the foot
         return 0.0, 0.0, 0.0
     vn = vx * nx + vy * ny + vz * nz
+    grip = 0.0                                  # bulldozing resistance of the soil around a sunk foot
     if soil < 0:
         fn = max(0.0, FLOOR_STIFFNESS * d - FLOOR_DAMPING * vn)
     else:
         s = table[soil]
-        fn, c[Z_P] = soil_force(d, -vn, c[Z_P], s[K_PLASTIC] * s[SCALE], s[K_ELASTIC] * s[SCALE], s[DAMPING])
+        grip, bearing = soil_strength(s, d, radius)
+        fn, c[Z_P] = soil_force(d, -vn, c[Z_P], s[K_PLASTIC] * s[SCALE], s[K_ELASTIC] * s[SCALE], s[DAMPING],
+                                bearing)
         c[FOOT_X], c[FOOT_Y], c[FOOT_SET] = x, y, 1.0
     c[SINKAGE] = d
     if fn <= 0.0:
         c[ANCHOR_SET] = 0.0
         c[SINKAGE] = c[Z_P] if soil >= 0 else 0.0
         return 0.0, 0.0, 0.0
-    # friction: a stick spring to an anchor that slides when it would exceed mu * Fn
+    # friction: a stick spring to an anchor that slides when it would exceed mu * Fn (+ the grip)
     if c[ANCHOR_SET] == 0.0:
         c[ANCHOR_X], c[ANCHOR_Y], c[ANCHOR_Z], c[ANCHOR_SET] = x, y, z, 1.0
     ox, oy, oz = x - c[ANCHOR_X], y - c[ANCHOR_Y], z - c[ANCHOR_Z]
@@ -230,7 +277,7 @@ def _contact(c, x, y, z, vx, vy, vz, radius, grid, meta, table, friction):
     fy = -TANGENT_STIFFNESS * oy - TANGENT_DAMPING * ty
     fz = -TANGENT_STIFFNESS * oz - TANGENT_DAMPING * tz
     norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-    limit = mu * fn
+    limit = mu * fn + grip
     if norm > limit:                            # slip: the anchor slides with the foot
         k = limit / norm
         fx, fy, fz = fx * k, fy * k, fz * k
