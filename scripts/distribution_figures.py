@@ -3,9 +3,18 @@
 
 For each case: one panel pair (side view X-Z, top view X-Y) per method or
 plane, the max tangential/normal ratio (in the terrain frame) and the sum of
-|F|. Then the floating-point operation counts of our two-phase implementation
-for N = 3..6, counted by instrumentation (a float type that counts every
+|F|. Then what the thesis says of its figures against ours (``claims``), and
+the floating-point operation counts of our two-phase implementation for
+N = 3..6, counted by instrumentation (a float type that counts every
 arithmetic operation it takes part in), against the thesis's Table 2.
+
+Legs are numbered as in the thesis: odd on the left (+y), even on the right,
+front to rear (List 1's feet are legs 1, 4, 5). The four-leg worst case of
+Figs. 23 and 27-29 is legs 1, 4, 5, 6, each at the outermost corner of its
+constrained walking volume (CWV, half sizes est. 0.25 m in x, 0.2 m in y;
+the middle leg 4 at its rear corner, the worse one under the backward
+acceleration), so that legs 5 and 6 stand at the same x ("seem to be in the
+same position in the side view").
 
     python scripts/distribution_figures.py [--out DIR]
 """
@@ -19,10 +28,25 @@ from mecant_body_ctrl import distribution as D
 from mecant_body_ctrl.errors import InfeasibleDistribution
 
 W = 12000.0
-LIST1 = np.array([[0.715, 1.2115, -0.61], [0.0, -1.2115, -0.61], [-0.715, 1.2115, -0.61]])
-# Worst corners of the CWVs (4.3): CWV half sizes est. 0.25 m in x, 0.2 m in y.
-CORNERS4 = np.array([[0.965, 1.4115, -0.61], [0.965, -1.4115, -0.61], [-0.465, 1.0115, -0.61], [-0.465, -1.0115, -0.61]])
-SIX = np.array([[x, y, -0.61] for x in (0.715, 0.0, -0.715) for y in (1.2115, -1.2115)])
+HALF_CWV = (0.25, 0.2)                    # [m] CWV half sizes in x and y (est.)
+SIX = np.array([[x, y, -0.61] for x in (0.715, 0.0, -0.715) for y in (1.2115, -1.2115)])   # legs 1..6
+LIST1 = SIX[[0, 3, 4]]                    # legs 1, 4, 5
+
+
+def feet(legs, dx=(), dy=()):
+    """Foot positions of ``legs`` (1..6): the CWV centres moved by ``dx``, ``dy`` in units of its half sizes."""
+    at = SIX[np.asarray(legs) - 1].copy()
+    at[:, 0] += HALF_CWV[0] * np.asarray(dx or [0.0] * len(legs), float)
+    at[:, 1] += HALF_CWV[1] * np.asarray(dy or [0.0] * len(legs), float)
+    return at
+
+
+CORNERS4 = feet([1, 4, 5, 6], dx=[1, -1, -1, -1], dy=[1, -1, 1, -1])   # the outermost corners
+# Figs. 30-31: two successive instants of a periodic gait, 0.3 g forward: legs 2, 3, 4, 5, leg 4 near the
+# rear of its CWV, then legs 2, 3, 5, 6 once leg 6 has replaced it at the front of its CWV (positions est.:
+# the thesis's came from a gait simulator; 5 cm of body travel between the instants).
+GAIT30 = [feet([2, 3, 4, 5], dx=[0.6, 0.2, -0.8, -0.2]), feet([2, 3, 4, 5], dx=[0.4, 0.0, -1.0, -0.4])]
+GAIT31 = [feet([2, 3, 5, 6], dx=[0.2, -0.2, -0.6, 1.0]), feet([2, 3, 5, 6], dx=[0.0, -0.4, -0.8, 0.8])]
 TILT25 = np.array([math.sin(math.radians(25)), 0.0, math.cos(math.radians(25))])   # terrain 25 deg the other way
 
 CASES = {
@@ -34,12 +58,63 @@ CASES = {
                                       np.array([-0.3, 0, 1.0]) / math.hypot(0.3, 1)),
     'fig28_29_terrain_25deg': (CORNERS4, [-0.2 * W, 0, W, 0, 0, 0], TILT25),
     'fig32_utility_6000N': (SIX, [6000, 0, W, 3000, 0, 0], None),
+    **{f'fig30_legs2345_{k}': (at, [0.3 * W, 0, W, 0, 0, 0], None) for k, at in zip('ab', GAIT30)},
+    **{f'fig31_legs2356_{k}': (at, [0.3 * W, 0, W, 0, 0, 0], None) for k, at in zip('ab', GAIT31)},
 }
+
+
+def interaction(feet, f):
+    """(largest horizontal interaction force [N], largest angle [deg] between a pair's force difference
+    and the line joining its feet, that pair (1-based positions in ``feet``)). Angles are counted as
+    in 4.3.3: 90 deg is Kumar & Waldron's "zero interaction", 90 + x a difference x deg off it."""
+    worst, angle, pair = 0.0, 0.0, None
+    for i in range(len(feet)):
+        for j in range(i + 1, len(feet)):
+            d, e = f[i] - f[j], feet[i] - feet[j]
+            worst = max(worst, abs(d[:2] @ e[:2]) / np.linalg.norm(e[:2]))
+            cos = abs(d @ e) / (np.linalg.norm(d) * np.linalg.norm(e) or 1.0)
+            a = 90.0 + math.degrees(math.asin(min(cos, 1.0)))
+            if a > angle:
+                angle, pair = a, (i + 1, j + 1)
+    return worst, angle, pair
+
+
+def claims() -> list[tuple[str, str, str]]:
+    """What 4.3 says of its figures, and ours (two-phase, body plane unless said): (claim, thesis, ours)."""
+    two = lambda at, wrench, **kw: D.two_phase(at, np.asarray(wrench, float), **kw)  # noqa: E731
+    tilt = lambda f: np.degrees(np.arctan2(np.hypot(f[:, 0], f[:, 1]), f[:, 2]))  # noqa: E731
+    f23 = two(CORNERS4, [-0.3 * W, 0, W, 0, 0, 0])
+    f23_slow = two(CORNERS4, [-0.15 * W, 0, W, 0, 0, 0])
+    f22 = two(CASES['fig22_3legs_0.3g'][0], [-0.3 * W, 0, W, 0, 0, 0])
+    f29 = two(CORNERS4, [-0.2 * W, 0, W, 0, 0, 0], plane='force_normal')
+    load = lambda gait: [two(at, [0.3 * W, 0, W, 0, 0, 0])[:, 2] for at in gait]  # noqa: E731
+    l30, l31 = load(GAIT30), load(GAIT31)
+    spread = lambda loads: max(np.std(z) / np.mean(z) for z in loads)  # noqa: E731
+    hi, angle, pair = interaction(CORNERS4, f29)
+    legs4 = (1, 4, 5, 6)
+    return [
+        ('Fig. 22: leg 4, alone on its side, carries most', 'leg 4, beyond its actuator',
+         f'leg 4: {f22[1, 2]:.0f} N of {W:.0f} N'),
+        ('Fig. 23: legs 5 and 6 nearly horizontal (angle from vertical)', 'both critical',
+         f'leg 5 {tilt(f23)[2]:.0f} deg, leg 6 {tilt(f23)[3]:.0f} deg'),
+        ('Fig. 23: leg 6 pulls upward', 'F_z < 0', f'leg 6 F_z = {f23[3, 2]:.0f} N (no leg pulls)'),
+        ('Fig. 23 at 0.15 g: every force within 45 deg of the vertical', 'yes',
+         f'largest {tilt(f23_slow).max():.0f} deg'),
+        ('Fig. 29 (normal to the force): largest horizontal interaction', '1290 N', f'{hi:.0f} N'),
+        ('Fig. 29: largest angle of a force difference to its feet\'s line', '101 deg (legs 1 and 3)',
+         f'{angle:.0f} deg (legs {legs4[pair[0] - 1]} and {legs4[pair[1] - 1]})'),
+        ('Fig. 30: the rear legs (4, 5) carry most', 'large loads',
+         f'{sum(l30[0][2:]):.0f} N of {W:.0f} N on legs 4, 5'),
+        ('Fig. 31: after leg 6 replaces leg 4 the load is more even (std / mean of F_z)', 'more even',
+         f'{spread(l31):.2f} against {spread(l30):.2f}'),
+    ]
 
 
 def ratio_and_sum(feet, f, normal):
     local = f @ D.plane_rotation(normal).T
-    ratio = np.max(np.hypot(local[:, 0], local[:, 1]) / np.where(local[:, 2] > 0, local[:, 2], 1e-9))
+    if np.any(local[:, 2] <= 0.0):
+        return math.inf, float(np.linalg.norm(f, axis=1).sum())        # a foot would have to pull
+    ratio = np.max(np.hypot(local[:, 0], local[:, 1]) / local[:, 2])
     return float(ratio), float(np.linalg.norm(f, axis=1).sum())
 
 
@@ -161,6 +236,10 @@ def main():
     print('(each cell: max tangential/normal ratio in the terrain frame, sum of |F|)')
     f29 = rows['fig28_29_terrain_25deg']
     print(f'Fig. 29: max ratio force_normal {f29["two_phase/force_normal"][0]:.3f} vs body {f29["two_phase/body"][0]:.3f}')
+    print(f'\n{"what the thesis says":72} {"thesis":24} ours')
+    for claim, thesis, ours in claims():
+        print(f'{claim:72} {thesis:24} {ours}')
+    print()
     plot(out)
     print(f'figures written to {out}/')
     print('Table 2 (flops of the two-phase body-plane method): N  ours  thesis  (Kumar-Waldron, normal-to-force)')

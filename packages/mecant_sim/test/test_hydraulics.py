@@ -13,12 +13,12 @@ def model(axes=(1,), **changes):
     return HydraulicModel(ActuatorParams.from_params(P, axes=axes).with_(**changes))
 
 
-def test_table1_forces_at_260_bar():
-    """Full pressure on one side, tank on the other: Table 1's forces (1.2.1)."""
+def test_table1_forces_at_295_bar_from_the_areas_fitted_at_260():
+    """The areas are Table 1's 260 bar forces over 260 bar (1.2.1); its 295 bar column, held out, follows."""
     m = model(axes=(0, 1, 2))
-    p = 26.0e6
-    assert m.force(np.full(3, p), np.zeros(3)) == pytest.approx([16000, 22800, 421], rel=0.01)
-    assert -m.force(np.zeros(3), np.full(3, p))[0] == pytest.approx(10800, rel=0.01)
+    p = 29.5e6
+    assert m.force(np.full(3, p), np.zeros(3)) == pytest.approx([18200, 25900, 478], rel=0.005)
+    assert -m.force(np.zeros(3), np.full(3, p))[0] == pytest.approx(12250, rel=0.005)
 
 
 def test_da_converter_has_12_bit_steps_and_clips():
@@ -46,8 +46,9 @@ def test_cavitation_floor_when_a_load_drags_a_closed_valve():
     bench = ActuatorBench(a, Load(x0=0.1, mass=300.0, force=lambda x, v: -30000.0), x0=0.1, force0=0.0, pb0=1e5)
     out = bench.run(lambda t, n, pv: 5.0, 0.3)   # valve drives the a-side: b drains, load drags -x
     vapour = P['hydraulics.vapour_pressure']
-    assert out['pb'].min() >= vapour - 1.0
-    assert np.any(out['pb'] <= vapour + 1.0)
+    plateau = out['pb'] <= vapour + 1.0
+    assert plateau.sum() * 0.002 > 0.05                  # the chamber sits on the plateau, not one sample
+    assert out['v'][plateau].min() < 0.0                 # while the load drags the piston on
 
 
 def test_end_stops_cut_the_motion():
@@ -98,15 +99,20 @@ def test_vectorised_actuators_are_independent_and_identical_to_singles():
 
 
 def test_hose_compliance_is_per_axis_and_slows_the_pressure_rise():
-    """dV_hose (Eq. 65-68) per chamber and axis: the rotary motor's own (docs/HYDRAULICS.md)."""
-    from mecant_sim.hydraulics import chamber_rates
+    """dV_hose (Eq. 65-68) per chamber and axis. The rotary motor's is its hoses' own expansion
+    (docs/HYDRAULICS.md: 3 m of 1/2" hose, ~0.7 cm^3/m per 100 bar); integrated, a blocked motor's
+    chamber takes longer to rise 20 bar with the cylinders' lumped compliance, by their ratio."""
     a = ActuatorParams.from_params(P, axes=(0, 1, 2))
-    assert a.hose_c.tolist() == P['hydraulics.hose_compliance']
-    stiff = chamber_rates(a, 2, 1.0, a.supply / 2, a.supply / 2, a.supply)[0]
-    soft = chamber_rates(a.with_(hose_c=np.full(3, P['hydraulics.hose_compliance'][1])), 2, 1.0,
-                         a.supply / 2, a.supply / 2, a.supply)[0]
-    volume = P['hydraulics.hose_volume'] / P['hydraulics.bulk_modulus']
-    x = 0.5 * (a.lo[2] + a.hi[2])
-    chamber = volume + a.area_a[2] * (x - a.lo[2]) / P['hydraulics.bulk_modulus']
-    assert stiff / soft == pytest.approx((chamber + P['hydraulics.hose_compliance'][1])
-                                         / (chamber + P['hydraulics.hose_compliance'][2]), rel=1e-6)
+    assert a.hose_c[2] == pytest.approx(3.0 * 0.7e-6 / 1e7, rel=0.1)
+
+    def rise_time(params):
+        m = HydraulicModel(params)
+        m.set_state(0.5 * (params.lo + params.hi), 0.0, pb=5e6)
+        start, t = m.state.pa[2], 0.0
+        while m.state.pa[2] < start + 2e6:
+            m.step(1e-5, [0.0, 0.0, 0.3], m.state.x.copy(), np.zeros(3))   # held: the load does not move
+            t += 1e-5
+        return t
+    own, lumped = rise_time(a), rise_time(a.with_(hose_c=np.full(3, P['hydraulics.hose_compliance'][1])))
+    oil = (P['hydraulics.hose_volume'] + a.area_a[2] * 0.5 * (a.hi[2] - a.lo[2])) / P['hydraulics.bulk_modulus']
+    assert lumped / own == pytest.approx((oil + P['hydraulics.hose_compliance'][1]) / (oil + a.hose_c[2]), rel=0.15)

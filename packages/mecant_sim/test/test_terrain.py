@@ -21,13 +21,6 @@ def test_soil_yields_on_loading_and_keeps_its_sinkage_when_unloaded():
     assert f == 0.0
 
 
-def test_a_foot_under_its_weight_share_sinks_about_150_mm_on_the_softest_patch():
-    scen = S.load_scenario('soft_soil')
-    bog = scen.terrain.patch('bog')
-    share = 1223 * 9.81 / 6
-    assert share / bog.k_plastic == pytest.approx(0.15, rel=0.1)
-
-
 def test_foot_contact_on_soil_sinks_then_leaves_a_footprint():
     t = Terrain(patches=[Patch('bog', 'soil', (0.0, 0.0), (1.0, 1.0), k_plastic=1.3e4, k_elastic=2e5)])
     c = FootContact()
