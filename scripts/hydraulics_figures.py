@@ -7,7 +7,9 @@ Prints, each with the thesis's value next to ours:
   calibration (Fig. 35 pressure gain, 5.3.5 speed, Fig. 44 open-loop rise),
   Figs. 40-42 (lifting the body with 600 N extra), Fig. 65 (1 000 -> 6 000 N),
   Figs. 60-63 (force control started in the air), Figs. 67-68 (friction
-  feedforward) and the four controllers of 5.3 on one step set (5.3.5).
+  feedforward), the four controllers of 5.3 on one step set (5.3.5), and
+  last the convergence table: every bench figure at the thesis's 2 ms step,
+  at the bench's (the simulator's physics step, 1 ms) and at a quarter of it.
 """
 from __future__ import annotations
 
@@ -152,6 +154,22 @@ def controllers(p):
               f'{m["rms"]:9.0f}{m["oscillation"]:9.0f}{m["index"]:10.3g}')
 
 
+def convergence(p):
+    table = E.convergence(p)
+    steps = list(next(iter(table.values())))
+    bench = p['sim.physics_period']
+    quarter = min(steps)
+    print(f'convergence  the bench figures at each model step (bench: {1e3 * bench:g} ms; '
+          f'change: {1e3 * bench:g} ms against {1e3 * quarter:g} ms):')
+    print(f'             {"figure":42s}' + ''.join(f'{f"{1e3 * dt:g} ms":>10s}' for dt in steps) + f'{"change":>9s}')
+    worst = 0.0
+    for name, row in table.items():
+        change = abs(row[bench] - row[quarter]) / abs(row[quarter])
+        worst = max(worst, change)
+        print(f'             {name:42s}' + ''.join(f'{v:10.4g}' for v in row.values()) + f'{100 * change:8.1f}%')
+    print(f'             largest change {100 * worst:.1f} % (goal <= 3 %)')
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--out', type=pathlib.Path, default=pathlib.Path('out/hydraulics'))
@@ -164,6 +182,7 @@ def main():
     in_air(p, args.out)
     fig67(p, args.out)
     controllers(p)
+    convergence(p)
     print(f'plots in {args.out}/')
 
 

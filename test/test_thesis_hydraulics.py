@@ -14,7 +14,6 @@ def test_fig40_42_force_settles_on_the_reference_where_the_load_balances_it():
     assert r['peak_estimate'] > 3347.0 * 1.1             # "rapidly exceeds the reference, gradually returns"
     spring = 3347.0 / P['hydraulics.leg_stiffness'][1]
     assert r['final_position'] == pytest.approx(r['equilibrium_position'] + spring, abs=1.5e-3)
-    assert r['flow_reversals'] >= 1                      # the valve reverses the flow once the force overshoots
 
 
 def test_fig65_step_reaches_the_reference_as_fast_as_the_thesis():

@@ -69,7 +69,7 @@ class ActuatorBench:
     """Run one actuator against a :class:`Load` under a sampled controller."""
 
     def __init__(self, params: ActuatorParams, load: Load, *, x0: float, force0: float = 0.0,
-                 dt: float = 0.002, servo: float = 0.04, sample: float = 0.01,
+                 dt: float = 0.001, servo: float = 0.04, sample: float = 0.01,
                  pressure_noise: float = 0.0, seed: int = 0, pb0: float | None = None):
         if params.n != 1:
             raise ValueError('the bench drives exactly one actuator')

@@ -47,7 +47,7 @@ def test_cavitation_floor_when_a_load_drags_a_closed_valve():
     out = bench.run(lambda t, n, pv: 5.0, 0.3)   # valve drives the a-side: b drains, load drags -x
     vapour = P['hydraulics.vapour_pressure']
     plateau = out['pb'] <= vapour + 1.0
-    assert plateau.sum() * 0.002 > 0.05                  # the chamber sits on the plateau, not one sample
+    assert plateau.sum() * bench.dt > 0.05                  # the chamber sits on the plateau, not one sample
     assert out['v'][plateau].min() < 0.0                 # while the load drags the piston on
 
 
