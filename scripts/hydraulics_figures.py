@@ -24,8 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from mecant_config import params as P  # noqa: E402
 from mecant_bringup import experiments as E  # noqa: E402
 
-THESIS_TABLE3 = {'leg_control.ff_small_change': [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0],
-                 'leg_control.ff_large_change': [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]}
+SEQUENCES = range(20)     # the seeded reference sequences the feedforward is judged on
 
 
 def fig40(p, out):
@@ -124,11 +123,18 @@ def in_air(p, out):
 
 def fig67(p, out):
     off, on = E.fig67_sequence(p, False), E.fig67_sequence(p, True)
-    thesis = E.fig67_sequence(dict(p, **THESIS_TABLE3), True)
+    thesis = E.fig67_sequence(dict(p, **E.THESIS_TABLE3), True)
     cut = 100 * (1 - on['mae'] / off['mae'])
     print(f'Figs. 67-68  mean |true - ref|: {off["mae"]:.1f} N without, {on["mae"]:.1f} N with feedforward '
           f'({cut:.0f} % less; thesis 237.7 -> 189.1, 20 %); with the thesis\'s own Table 3 values '
           f'{thesis["mae"]:.1f} N (tables differ: see docs/HYDRAULICS.md)')
+    cuts = E.feedforward_over_sequences(p, SEQUENCES, {'ours (identified on single steps)': {},
+                                                       'the thesis\'s Table 3': E.THESIS_TABLE3})
+    print(f'             over {len(SEQUENCES)} seeded sequences (not those the table was identified on), '
+          f'the error cut by the feedforward:')
+    for name, c in cuts.items():
+        print(f'             {name:36s} mean {100 * c.mean():5.1f} %, std {100 * c.std():4.1f} %, '
+              f'range {100 * c.min():5.1f} .. {100 * c.max():5.1f} %')
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     for a, r, name in ((ax[0], off, 'Fig. 67: without'), (ax[1], on, 'Fig. 68: with')):
         a.plot(r['t'], r['ref'], 'k--', label='reference')

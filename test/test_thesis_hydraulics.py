@@ -67,3 +67,11 @@ def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
     r = E.fig44_open_loop(P)
     assert 2.0 < r['tau'] < 6.0
     assert r['step_to'] > r['step_from']
+
+
+def test_friction_feedforward_cuts_the_error_on_average_over_seeded_sequences():
+    """Figs. 67-68 judged on 20 seeded sequences the Table 3 values were not identified on (tune_pi.py
+    identifies them on single steps): the mean cut is the thesis's 20 % within two standard errors
+    of the mean (our spread over sequences: std ~19 %)."""
+    cuts = E.feedforward_over_sequences(P, range(20), {'ours': {}})['ours']
+    assert cuts.mean() >= 0.20 - 2 * cuts.std() / np.sqrt(len(cuts))

@@ -23,7 +23,7 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
-           'FIG67_SEQUENCE']
+           'FIG67_SEQUENCE', 'THESIS_TABLE3', 'seeded_sequence', 'feedforward_over_sequences']
 
 VERTICAL = 1
 
@@ -165,6 +165,31 @@ def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_t
 # large and small changes in the test leg's range.
 FIG67_SEQUENCE = ((0.0, 1000.0), (2.0, 2000.0), (4.0, 2400.0), (6.0, 2000.0), (8.0, 700.0), (10.0, 1900.0),
                   (12.0, 1500.0), (14.0, 3000.0), (16.0, 2600.0), (18.0, 1000.0))
+
+
+#: The thesis's own Table 3 (5.4.1), in the YAML's layout (``leg_control.ff_*``).
+THESIS_TABLE3 = {'leg_control.ff_small_change': [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0],
+                 'leg_control.ff_large_change': [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]}
+
+
+def seeded_sequence(seed: int, changes: int = 10, hold: float = 2.0, low: float = 700.0,
+                    high: float = 3000.0) -> tuple:
+    """A reference sequence like Figs. 67-68's: ``changes`` levels held ``hold`` s each, drawn
+    uniformly in [``low``, ``high``] N (the test leg's range) from ``seed``: large and small changes."""
+    rng = np.random.default_rng(seed)
+    return tuple((k * hold, float(np.round(rng.uniform(low, high), -1))) for k in range(changes))
+
+
+def feedforward_over_sequences(p: dict, seeds, tables: dict[str, dict]) -> dict[str, np.ndarray]:
+    """The friction feedforward's cut of the mean absolute error (1 - MAE on / MAE off) on each seeded
+    sequence, per Table 3 (``tables``: name -> parameter overrides, {} for the YAML's own)."""
+    cuts = {name: [] for name in tables}
+    for seed in seeds:
+        seq = seeded_sequence(seed)
+        off = fig67_sequence(p, False, sequence=seq)['mae']
+        for name, table in tables.items():
+            cuts[name].append(1.0 - fig67_sequence(dict(p, **table), True, sequence=seq)['mae'] / off)
+    return {name: np.array(c) for name, c in cuts.items()}
 
 
 def fig67_sequence(p: dict, feedforward: bool, kind: str = 'pi', sequence=FIG67_SEQUENCE,
