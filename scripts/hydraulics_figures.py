@@ -7,8 +7,9 @@ Prints, each with the thesis's value next to ours:
   calibration (Fig. 35 pressure gain, 5.3.5 speed, Fig. 44 open-loop rise),
   Figs. 40-42 (lifting the body with 600 N extra), Fig. 65 (1 000 -> 6 000 N),
   Figs. 60-63 (force control started in the air), Figs. 67-68 (friction
-  feedforward), the four controllers of 5.3 on one step set (5.3.5), and
-  last the convergence table: every bench figure at the thesis's 2 ms step,
+  feedforward), the four controllers of 5.3 on one step set (5.3.5), the
+  calibration and validation table (which figure fits a parameter, which is
+  held out, and the error of each), and last the convergence table: every bench figure at the thesis's 2 ms step,
   at the bench's (the simulator's physics step, 1 ms) and at a quarter of it.
 """
 from __future__ import annotations
@@ -54,13 +55,14 @@ def fig40(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig40_42_lift.png', dpi=110)
     plt.close(fig)
+    return r
 
 
 def calibration(p, out):
     speed = E.unloaded_speed(p, 1)
     swing = E.blocked_port_swing(p)
     r = E.fig44_open_loop(p)
-    print(f'calibration  unloaded vertical speed at 5 V {1e3 * speed:.0f} mm/s (thesis ~300, 5.3.5); '
+    print(f'calibration  unloaded vertical speed at 5 V {1e3 * speed:.0f} mm/s (thesis ~300 in the air, 5.4.2); '
           f'blocked port 5-95 % over {swing:.2f} V = {10 * swing:.1f} % of span (thesis 3 %, Fig. 35); '
           f'Fig. 44 20 -> 50 mV rise time constant {r["tau"]:.1f} s (thesis ~4 s)')
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -73,6 +75,7 @@ def calibration(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig44_open_loop.png', dpi=110)
     plt.close(fig)
+    return {'speed': speed, 'swing': swing, 'fig44': r}
 
 
 def fig65(p, out):
@@ -95,6 +98,7 @@ def fig65(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig65_step.png', dpi=110)
     plt.close(fig)
+    return r
 
 
 def in_air(p, out):
@@ -119,6 +123,7 @@ def in_air(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig60_63_in_air.png', dpi=110)
     plt.close(fig)
+    return r
 
 
 def fig67(p, out):
@@ -148,6 +153,7 @@ def fig67(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig67_68_feedforward.png', dpi=110)
     plt.close(fig)
+    return {'cut': 1 - on['mae'] / off['mae'], 'cuts': cuts['ours (identified on single steps)']}
 
 
 def controllers(p):
@@ -158,6 +164,28 @@ def controllers(p):
     for kind, m in table.items():
         print(f'             {kind:12s}{1e3 * m["reach"]:12.0f}{100 * m["overshoot"]:9.1f}%'
               f'{m["rms"]:9.0f}{m["oscillation"]:9.0f}{m["index"]:10.3g}')
+
+
+def validation(cal, f40, f65, air, f67):
+    """The calibration and validation table (docs/HYDRAULICS.md): figure, thesis, ours, error, role."""
+    cuts = f67['cuts']
+    rows = [
+        ('5.4.2: vertical speed in the air [mm/s]', 300.0, 1e3 * cal['speed'], 'fitted: valve_gain'),
+        ('Fig. 35: blocked port swing [% of span]', 3.0, 10 * cal['swing'], 'fitted: valve_underlap'),
+        ('Fig. 65: estimate reach [ms]', 100.0, 1e3 * f65['estimate']['reach'],
+         'fitted: pi_p_gain, hose_compliance'),
+        ('Fig. 44: open-loop rise [s]', 4.0, cal['fig44']['tau'], 'held out'),
+        ('Figs. 40-42: settled estimate [N]', 3347.0, f40['final_estimate'], 'held out'),
+        ('Fig. 42: cavitation plateau [s]', 0.45, f40['cavitation_time'], 'held out'),
+        ('Fig. 65: ankle reach, sampled as the estimate [ms]', 160.0, 1e3 * f65['truth_sampled']['reach'],
+         'held out'),
+        ('Figs. 60-61: top speed in the air [mm/s]', 300.0, 1e3 * air['max_speed'], 'held out'),
+        ('Figs. 67-68: feedforward error cut [%]', 20.0, 100 * f67['cut'], 'held out'),
+        (f'  the same, mean over {len(cuts)} seeded sequences [%]', 20.0, 100 * cuts.mean(), 'held out'),
+    ]
+    print('validation   figure, thesis, ours, error, role (docs/HYDRAULICS.md "Calibration and validation"):')
+    for name, thesis, ours, role in rows:
+        print(f'             {name:52s}{thesis:9.4g}{ours:9.4g}{100 * (ours - thesis) / thesis:+8.0f} %   {role}')
 
 
 def convergence(p):
@@ -182,12 +210,10 @@ def main():
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     p = P.load()
-    calibration(p, args.out)
-    fig40(p, args.out)
-    fig65(p, args.out)
-    in_air(p, args.out)
-    fig67(p, args.out)
+    cal, f40 = calibration(p, args.out), fig40(p, args.out)
+    f65, air, f67 = fig65(p, args.out), in_air(p, args.out), fig67(p, args.out)
     controllers(p)
+    validation(cal, f40, f65, air, f67)
     convergence(p)
     print(f'plots in {args.out}/')
 

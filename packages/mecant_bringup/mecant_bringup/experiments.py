@@ -158,6 +158,9 @@ def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_t
     out.update(_record(rec))
     out['estimate'] = step_metrics(out['servo_t'], out['servo_est'], ref_from, ref_to, t_step)
     out['truth'] = step_metrics(out['t'], out['true'], ref_from, ref_to, t_step)
+    # the ankle sampled as the estimate is (at the servo instants), for a like-for-like lag
+    ankle = np.interp(out['servo_t'], out['t'], out['true'])
+    out['truth_sampled'] = step_metrics(out['servo_t'], ankle, ref_from, ref_to, t_step)
     return out
 
 
