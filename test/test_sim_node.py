@@ -45,7 +45,7 @@ def test_clock_sensors_imu_and_truth_are_published(rig):
     g, node, io, got, valves, advance = rig
     advance(0.5)
     g.spin(0.05)
-    assert len(got['clock']) >= 200 and got['clock'][-1].clock.nanosec > 0
+    assert len(got['clock']) >= round(0.5 / node.p['sim.clock_period']) and got['clock'][-1].clock.nanosec > 0
     assert 35 <= len(got['sensors']) <= 51                  # 100 Hz
     s = got['sensors'][-1]
     assert s.leg_id == 4 and s.supply_pressure > 2e7

@@ -87,9 +87,12 @@ def test_on_soft_soil_the_supporting_feet_stay_below_the_friction_target_and_the
 
 def test_the_altitude_is_held_over_the_surface_not_over_the_sunken_feet():
     """Over the feet as they are (4.1.3, ``sinkage_limit`` 0) the body comes down with them as they
-    sink into the bog patches; held over the surface where they landed, it stays higher by more
-    than the sinkage it ignores (``sinkage_deadband``)."""
-    assert soft_walk('support')[0] - soft_walk('support', sinkage=False)[0] > P['body_control.sinkage_deadband']
+    sink into the bog patches; held over the surface where they landed, it stays higher. The altitude
+    is over the mean of the supporting feet: one bog foot of four, sunk d beyond the ignored
+    ``sinkage_deadband``, raises it (d - deadband) / 4; on the stiffest bog (30 kN/m) a 3 kN four-leg
+    share sinks d = 0.1 m, so the body stays at least 15 mm higher."""
+    deadband = P['body_control.sinkage_deadband']
+    assert soft_walk('support')[0] - soft_walk('support', sinkage=False)[0] > (3000.0 / 3.0e4 - deadband) / 4
 
 
 def test_on_soft_soil_force_control_stays_level_where_position_control_tilts(tmp_path):
