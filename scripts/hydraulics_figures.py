@@ -63,7 +63,7 @@ def calibration(p, out):
     swing = E.blocked_port_swing(p)
     r = E.fig44_open_loop(p)
     print(f'calibration  unloaded vertical speed at 5 V {1e3 * speed:.0f} mm/s (thesis ~300 in the air, 5.4.2); '
-          f'blocked port 5-95 % over {swing:.2f} V = {10 * swing:.1f} % of span (thesis 3 %, Fig. 35); '
+          f'blocked port 5-95 % over {1e3 * swing:.0f} mV (thesis 150 mV, 1.2.2, Fig. 35); '
           f'Fig. 44 20 -> 50 mV rise time constant {r["tau"]:.1f} s (thesis ~4 s)')
     fig, ax = plt.subplots(figsize=(8, 4))
     m = r['t'] > 10
@@ -171,7 +171,8 @@ def validation(cal, f40, f65, air, f67):
     cuts = f67['cuts']
     rows = [
         ('5.4.2: vertical speed in the air [mm/s]', 300.0, 1e3 * cal['speed'], 'fitted: valve_gain'),
-        ('Fig. 35: blocked port swing [% of span]', 3.0, 10 * cal['swing'], 'fitted: valve_underlap'),
+        ('1.2.2 / Fig. 35: blocked port swing 0 -> supply [mV]', 150.0, 1e3 * cal['swing'],
+         'fitted: valve_underlap (to 3 % of the 10 V span; the thesis: 3 % of 5 V)'),
         ('Fig. 65: estimate reach [ms]', 100.0, 1e3 * f65['estimate']['reach'],
          'fitted: pi_p_gain, hose_compliance'),
         ('Fig. 44: open-loop rise [s]', 4.0, cal['fig44']['tau'], 'held out'),

@@ -54,7 +54,8 @@ def test_the_four_controllers_compare_as_in_5_3_5():
 
 
 def test_blocked_port_swings_over_3_percent_of_the_span():
-    """Fig. 35: 3 % of the 10 V span swings a blocked port 0 -> supply."""
+    """The underlap's calibration: 3 % of the 10 V span swings a blocked port 0 -> supply. The thesis's
+    "3 % of the control voltage (150 mV)" (1.2.2) is half that (docs/HYDRAULICS.md)."""
     assert E.blocked_port_swing(P) == pytest.approx(0.30, abs=0.06)
 
 

@@ -53,7 +53,7 @@
                                    # 0.25 rad of oil at 20 bar (a leg swinging on a 0.3 Hz spring, no yaw stiffness)
       valve_gain: [0.8e-8, 2.2e-8, 1.2e-9]  # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: ~300 mm/s unloaded piston at 5 V (5.3.5); rotary ~1 rad/s
       valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
-      valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35)
+      valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35; 1.2.2's 150 mV is half that: docs/HYDRAULICS.md)
       leakage: 0.0                 # [m^3/s/Pa] c_v of Eq. 69; zero as in the thesis's simulation (5.1.2)
       vapour_pressure: -0.95e+5     # [Pa] gauge; cavitation floor (Fig. 42)
       coulomb_friction: [200.0, 200.0, 8.0]   # [N, N, N m] sliding friction F_co (Eq. 62). est. below stiction
