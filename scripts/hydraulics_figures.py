@@ -64,11 +64,12 @@ def calibration(p, out):
     r = E.fig44_open_loop(p)
     print(f'calibration  unloaded vertical speed at 5 V {1e3 * speed:.0f} mm/s (thesis ~300 in the air, 5.4.2); '
           f'blocked port 5-95 % over {1e3 * swing:.0f} mV (thesis 150 mV, 1.2.2, Fig. 35); '
-          f'Fig. 44 20 -> 50 mV rise time constant {r["tau"]:.1f} s (thesis ~4 s)')
+          f'Fig. 44 +30 mV from {r["voltage_from"] * 1e3:.0f} mV ({r["step_from"]:.0f} N supported) rise time constant '
+          f'{r["tau"]:.1f} s (thesis ~4 s)')
     fig, ax = plt.subplots(figsize=(8, 4))
     m = r['t'] > 10
     ax.plot(r['t'][m] - 15, r['true'][m])
-    ax.set_xlabel('time from the 20 -> 50 mV step [s]')
+    ax.set_xlabel('time from the +30 mV step [s]')
     ax.set_ylabel('actuator force [N]')
     ax.set_title(f'Fig. 44: open-loop step after ground contact (tau = {r["tau"]:.1f} s)')
     ax.grid(alpha=0.3)

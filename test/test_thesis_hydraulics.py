@@ -64,10 +64,11 @@ def test_unloaded_vertical_piston_runs_about_300_mm_s_at_full_opening():
 
 
 def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
-    """Fig. 44: 20 -> 50 mV gives a first-order-like rise of about 4 s (ours 2.8 s, see docs)."""
+    """Fig. 44: +30 mV after supporting contact gives a first-order-like rise of about 4 s (ours 2.5 s,
+    see docs), from a supporting foot."""
     r = E.fig44_open_loop(P)
     assert 2.0 < r['tau'] < 6.0
-    assert r['step_to'] > r['step_from']
+    assert 0.0 < r['step_from'] < r['step_to']
 
 
 def test_friction_feedforward_cuts_the_error_on_average_over_seeded_sequences():

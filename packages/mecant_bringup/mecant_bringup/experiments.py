@@ -12,6 +12,7 @@ Pure numpy.
 """
 from __future__ import annotations
 
+import math
 from typing import Callable
 
 import numpy as np
@@ -23,7 +24,7 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
-           'FIG67_SEQUENCE', 'THESIS_TABLE3', 'seeded_sequence', 'feedforward_over_sequences']
+           'FIG67_SEQUENCE', 'THESIS_TABLE3', 'seeded_sequence', 'feedforward_over_sequences', 'blocked_voltage']
 
 VERTICAL = 1
 
@@ -102,18 +103,25 @@ def fig40_lift(p: dict, duration: float = 2.0, dt: float | None = None, p_gain: 
     return out
 
 
-def fig44_open_loop(p: dict, before: float = 0.02, after: float = 0.05, duration: float = 20.0,
+def fig44_open_loop(p: dict, start_force: float = 1000.0, step: float = 0.03, duration: float = 20.0,
                     dt: float | None = None) -> dict:
-    """Fig. 44: valve voltage stepped 20 -> 50 mV with the foot on the ground; ~4 s first-order rise."""
+    """Fig. 44: "a sudden change of the valve control voltage from 20 to 50 mV after a supporting
+    contact was reached": ~4 s first-order rise.
+
+    The step is the thesis's +30 mV, from the voltage at which the foot, on rigid ground, supports
+    ``start_force`` (:func:`blocked_voltage`): on our valve 20 mV would hold the foot pulling on the
+    ground (docs/HYDRAULICS.md, Calibration and validation).
+    """
     settle = 15.0
-    bench = _bench(p, Load(x0=0.1), 0.1, 1000.0, dt=dt)
-    out = bench.run(lambda t, n, pv: before if t < settle else after, settle + duration)
+    before = blocked_voltage(p, start_force)
+    bench = _bench(p, Load(x0=0.1), 0.1, start_force, dt=dt)
+    out = bench.run(lambda t, n, pv: before if t < settle else before + step, settle + duration)
     t, f = out['t'], out['true']
     i0 = np.searchsorted(t, settle)
     f0, f1 = f[i0 - 1], f[-1]
     frac = (f[i0:] - f0) / (f1 - f0)
     out['tau'] = float(t[i0 + int(np.argmax(frac >= 1 - np.exp(-1)))] - settle)
-    out['step_from'], out['step_to'] = float(f0), float(f1)
+    out['step_from'], out['step_to'], out['voltage_from'] = float(f0), float(f1), float(before)
     return out
 
 
@@ -260,23 +268,36 @@ def unloaded_speed(p: dict, axis: int, voltage: float = 5.0, dt: float | None = 
     return float(np.ptp(out['x'][moving]) / (np.sum(moving) * bench.dt)) if moving.any() else 0.0
 
 
-def blocked_port_swing(p: dict, axis: int = VERTICAL) -> float:
-    """Voltage span over which a blocked a-port goes from 5 % to 95 % of supply (Fig. 35) [V].
-
-    A blocked port settles where the valve's net flow into it is zero; found
-    by bisection on the model's own chamber equations.
-    """
-    a = ActuatorParams.from_params(p, axes=(axis,))
-    volts = np.linspace(-0.5, 0.5, 401)
-    frac = []
-    for volt in volts:
-        u = np.sign(volt) * max(abs(volt) - a.deadzone, 0.0)
+def _blocked_pressures(a: ActuatorParams, voltage: float) -> tuple[float, float]:
+    """Chamber pressures where the valve's net flow into each is zero, the piston held (a blocked
+    actuator), for ``voltage`` at the valve amplifier: by bisection on the model's own chamber equations."""
+    u = math.copysign(max(abs(voltage) - a.deadzone, 0.0), voltage)
+    found = []
+    for chamber in (0, 1):
         lo, hi = 0.0, a.supply
         for _ in range(50):
             mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if chamber_rates(a, 0, u, mid, mid, a.supply)[0] > 0 else (lo, mid)
-        frac.append(0.5 * (lo + hi) / a.supply)
-    frac = np.array(frac)
+            lo, hi = (mid, hi) if chamber_rates(a, 0, u, mid, mid, a.supply)[chamber] > 0 else (lo, mid)
+        found.append(0.5 * (lo + hi))
+    return found[0], found[1]
+
+
+def blocked_voltage(p: dict, force: float, axis: int = VERTICAL) -> float:
+    """The valve voltage at which a blocked actuator settles on ``force`` [N] (p_a A_a - p_b A_b)."""
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    lo, hi = -a.voltage_limit, a.voltage_limit
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        pa, pb = _blocked_pressures(a, mid)
+        lo, hi = (mid, hi) if pa * a.area_a[0] - pb * a.area_b[0] < force else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def blocked_port_swing(p: dict, axis: int = VERTICAL) -> float:
+    """Voltage span over which a blocked a-port goes from 5 % to 95 % of supply (Fig. 35) [V]."""
+    a = ActuatorParams.from_params(p, axes=(axis,))
+    volts = np.linspace(-0.5, 0.5, 401)
+    frac = np.array([_blocked_pressures(a, volt)[0] / a.supply for volt in volts])
     return float(volts[np.argmax(frac >= 0.95)] - volts[np.argmax(frac >= 0.05)])
 
 

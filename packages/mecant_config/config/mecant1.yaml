@@ -47,7 +47,7 @@
       bulk_modulus: 1.4e+9          # [Pa] mineral oil (Watton 1989)
       hose_volume: 4.0e-4          # [m^3] per chamber, hose + pipe. est.: 3 m of 13 mm hose
       hose_compliance: [2.0e-12, 2.0e-12, 2.0e-13]  # [m^3/Pa] dV_hose of Eq. 65-68 per chamber: radial, vertical, rotary.
-                                   # Cylinders calibrated between Fig. 44 (open-loop 20 -> 50 mV: ~4 s, ours 2.8 s) and
+                                   # Cylinders calibrated between Fig. 44 (open-loop +30 mV: ~4 s, ours 2.5 s) and
                                    # Fig. 65 (100 ms): docs/HYDRAULICS.md. Rotary est.: the expansion of 3 m of 1/2" hose
                                    # (~0.7 cm^3/m per 100 bar); the cylinders' lumped value on its 16 cm^3/rad would store
                                    # 0.25 rad of oil at 20 bar (a leg swinging on a 0.3 Hz spring, no yaw stiffness)
