@@ -154,7 +154,13 @@ def fig67(p, out):
     fig.tight_layout()
     fig.savefig(out / 'fig67_68_feedforward.png', dpi=110)
     plt.close(fig)
-    return {'cut': 1 - on['mae'] / off['mae'], 'cuts': cuts['ours (identified on single steps)']}
+    figs = {}
+    for name, seq in (('Fig. 70 (1900 / 700 N)', E.FIG70_SEQUENCE), ('Figs. 71-72 (small forces)', E.FIG71_SEQUENCE)):
+        without, with_ = (E.fig67_sequence(p, ff, sequence=seq)['mae'] for ff in (False, True))
+        figs[name] = 1 - with_ / without
+        print(f'             {name}: {without:.1f} N without, {with_:.1f} N with feedforward '
+              f'({100 * figs[name]:.0f} % less; thesis: "greatly improved")')
+    return {'cut': 1 - on['mae'] / off['mae'], 'cuts': cuts['ours (identified on single steps)'], 'figs': figs}
 
 
 def controllers(p):
@@ -184,6 +190,8 @@ def validation(cal, f40, f65, air, f67):
         ('Figs. 60-61: top speed in the air [mm/s]', 300.0, 1e3 * air['max_speed'], 'held out'),
         ('Figs. 67-68: feedforward error cut [%]', 20.0, 100 * f67['cut'], 'held out'),
         (f'  the same, mean over {len(cuts)} seeded sequences [%]', 20.0, 100 * cuts.mean(), 'held out'),
+        *((f'{name}: feedforward error cut [%]', 20.0, 100 * cut, 'held out (thesis: "greatly improved")')
+          for name, cut in f67['figs'].items()),
     ]
     print('validation   figure, thesis, ours, error, role (docs/HYDRAULICS.md "Calibration and validation"):')
     for name, thesis, ours, role in rows:
@@ -215,6 +223,9 @@ def main():
     cal, f40 = calibration(p, args.out), fig40(p, args.out)
     f65, air, f67 = fig65(p, args.out), in_air(p, args.out), fig67(p, args.out)
     controllers(p)
+    square = E.fig53_square(p)
+    print('Fig. 53      square wave 2000 / 1000 N, ankle less estimate (thesis: the ankle exceeds it): '
+          + ', '.join(f'{level:.0f} N: {r["ankle_minus_estimate"]:+.0f} N' for level, r in square.items()))
     validation(cal, f40, f65, air, f67)
     convergence(p)
     print(f'plots in {args.out}/')

@@ -71,6 +71,15 @@ def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
     assert 0.0 < r['step_from'] < r['step_to']
 
 
+@pytest.mark.parametrize('sequence', ['FIG70_SEQUENCE', 'FIG71_SEQUENCE'])
+def test_friction_feedforward_improves_figs_70_to_72(sequence):
+    """Fig. 70 (1900 / 700 N) and Figs. 71-72 (small forces and changes): the compensation "greatly
+    improved" the result (5.4.1); at least the 20 % of Figs. 67-68."""
+    seq = getattr(E, sequence)
+    off, on = (E.fig67_sequence(P, ff, sequence=seq)['mae'] for ff in (False, True))
+    assert on <= 0.8 * off
+
+
 def test_friction_feedforward_cuts_the_error_on_average_over_seeded_sequences():
     """Figs. 67-68 judged on 20 seeded sequences the Table 3 values were not identified on (tune_pi.py
     identifies them on single steps): the mean cut is the thesis's 20 % within two standard errors

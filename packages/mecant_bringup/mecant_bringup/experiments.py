@@ -24,7 +24,8 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
-           'FIG67_SEQUENCE', 'THESIS_TABLE3', 'seeded_sequence', 'feedforward_over_sequences', 'blocked_voltage']
+           'FIG67_SEQUENCE', 'FIG70_SEQUENCE', 'FIG71_SEQUENCE', 'THESIS_TABLE3', 'fig53_square', 'seeded_sequence',
+           'feedforward_over_sequences', 'blocked_voltage']
 
 VERTICAL = 1
 
@@ -178,6 +179,12 @@ FIG67_SEQUENCE = ((0.0, 1000.0), (2.0, 2000.0), (4.0, 2400.0), (6.0, 2000.0), (8
                   (12.0, 1500.0), (14.0, 3000.0), (16.0, 2600.0), (18.0, 1000.0))
 
 
+#: Fig. 70: the reference "1900 N or 700 N" (5.4.1), held 2 s each.
+FIG70_SEQUENCE = tuple((2.0 * k, 1900.0 if k % 2 == 0 else 700.0) for k in range(10))
+#: Figs. 71-72: "small forces and changes" (5.4.1): levels of 200-500 N, changes of 50-250 N.
+FIG71_SEQUENCE = ((0.0, 300.0), (2.0, 400.0), (4.0, 250.0), (6.0, 450.0), (8.0, 350.0), (10.0, 200.0),
+                  (12.0, 300.0), (14.0, 500.0), (16.0, 400.0), (18.0, 250.0))
+
 #: The thesis's own Table 3 (5.4.1), in the YAML's layout (``leg_control.ff_*``).
 THESIS_TABLE3 = {'leg_control.ff_small_change': [-190.0, 250.0, -120.0, 220.0, 25.0, 400.0, 100.0, 450.0],
                  'leg_control.ff_large_change': [-80.0, -570.0, 420.0, -540.0, 370.0, 25.0, 375.0, 550.0]}
@@ -221,6 +228,19 @@ def fig67_sequence(p: dict, feedforward: bool, kind: str = 'pi', sequence=FIG67_
     out['ref'] = np.array([ref(t) for t in out['t']])
     out['mae'] = float(np.mean(np.abs(out['true'] - out['ref'])))
     return out
+
+
+def fig53_square(p: dict, high: float = 2000.0, low: float = 1000.0, hold: float = 2.0,
+                 changes: int = 10) -> dict:
+    """Fig. 53: square-wave references of 2 000 and 1 000 N under the PI, no feedforward: the mean
+    of the measured (ankle) force less the estimate, at the servo instants, on each plateau [N]
+    (5.3.2: "the measured forces exceed the estimated forces, but follow the force reference")."""
+    seq = tuple((hold * k, high if k % 2 == 0 else low) for k in range(changes))
+    r = fig67_sequence(p, False, sequence=seq, duration=hold * changes)
+    ankle = np.interp(r['servo_t'], r['t'], r['true'])
+    return {level: {'ankle_minus_estimate': float(np.mean((ankle - r['servo_est'])[r['servo_ref'] == level])),
+                    'ankle_minus_reference': float(np.mean(ankle[r['servo_ref'] == level] - level))}
+            for level in (high, low)}
 
 
 def leg_in_air(p: dict, ref: float = 3300.0, gap: float = 0.03, duration: float = 3.0,
