@@ -25,6 +25,7 @@ import numpy as np
 import rclpy
 from rclpy.context import Context
 from rclpy.experimental import EventsExecutor
+from rosgraph_msgs.msg import Clock
 
 from mecant_config import params as P
 from mecant_msgs.msg import ValveCommand
@@ -89,7 +90,7 @@ def main():
     physics = best(held_steps, steps, d, args.repeat, fresh)
     fresh()
     sim.step(1)                        # the belly test as in a run
-    bullet = best(sim._step_physics, steps // 10, d / 10, args.repeat)
+    bullet = best(sim.bc.stepSimulation, steps // 10, d / 10, args.repeat)
     hyd = HydraulicModel(sim.hydraulics.params)
     hyd.set_state(sim.hydraulics.state.x, 2000.0)
     u, x = np.full(18, 0.05), sim.hydraulics.state.x.copy()
@@ -104,8 +105,8 @@ def main():
     stamp = time_msg(10 ** 9)
     samples = int(round(d / p['sim.sensor_period']))
     sensors = best(lambda: node.publish_sensors(stamp), samples, d, args.repeat)
-    clock = best(lambda: node.clock_pub.publish(node._clock_msg), int(round(d / p['sim.clock_period'])), d,
-                 args.repeat)
+    tick = Clock(clock=stamp)
+    clock = best(lambda: node.clock_pub.publish(tick), int(round(d / p['sim.clock_period'])), d, args.repeat)
     walls = []
     for _ in range(args.repeat):
         node.sim.reset()
@@ -119,8 +120,6 @@ def main():
         t0 = time.perf_counter()
         spin_until(executor, node.start(d, real_time_factor=0.0))
         walls.append(time.perf_counter() - t0)
-        node.destroy_timer(node._stepper)
-        node.destroy_timer(node._watch)
     wall = min(walls)
     standing = node.sim.truth().altitude > p['machine.belly_altitude'] + 0.05
     node.destroy_node()

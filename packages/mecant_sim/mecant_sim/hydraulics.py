@@ -186,11 +186,6 @@ class HydraulicModel:
         pb = s.pb if pb is None else pb
         return pa * a.area_a - pb * a.area_b
 
-    def leg_force(self, x_load, v_load) -> np.ndarray:
-        """Force the piston passes through the leg compliance to the load (Fig. 38)."""
-        a, s = self.params, self.state
-        return a.k_leg * (s.x - x_load) + a.c_leg * (s.v - v_load)
-
     def step(self, dt: float, voltage, x_load, v_load) -> np.ndarray:
         """Advance ``dt`` with valve ``voltage`` [V] and the load coordinate held.
 
@@ -297,7 +292,7 @@ def _rk4(dt, voltage, xl, vl, ps, x, v, pa, pb, force, table, shared):
         v[i] = vn
         pa[i] = min(max(a0 + dt / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]), shared[4]), shared[5])
         pb[i] = min(max(b0 + dt / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]), shared[4]), shared[5])
-        force[i] = c[9] * (x[i] - xl[i]) + c[10] * (v[i] - vl[i])     # leg_force (Fig. 38)
+        force[i] = c[9] * (x[i] - xl[i]) + c[10] * (v[i] - vl[i])     # through the leg compliance (Fig. 38)
         total += (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]) / 6.0
     return total
 

@@ -266,6 +266,9 @@ class SimulatorNode(Node):
             drain(self)
             self._resume()
         period = 1e-4 if real_time_factor <= 0 else min(batch, self.p['sim.clock_period']) / real_time_factor
+        if self._stepper is not None:          # a run before this one: its timers go
+            self.destroy_timer(self._stepper)
+            self.destroy_timer(self._watch)
         self._stepper = self.create_timer(period, step, clock=wall)
         self._watch = self.create_timer(0.02, watch, clock=wall)
         return self.done

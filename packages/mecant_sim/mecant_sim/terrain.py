@@ -85,10 +85,10 @@ class Patch:
     unit_weight: float = 0.0        # gamma [N/m^3]
 
     def contains(self, x: float, y: float) -> bool:
-        return abs(x - self.centre[0]) <= self.size[0] / 2 and abs(y - self.centre[1]) <= self.size[1] / 2
+        return bool(_inside(np.array(self.row()), x, y))
 
     def row(self) -> list[float]:
-        """The patch as a row of the kernels' table (columns ``KIND`` .. ``SCALE``)."""
+        """The patch as a row of the kernels' table (columns ``KIND`` .. ``UNIT_WEIGHT``)."""
         return [KINDS.index(self.kind), self.centre[0], self.centre[1], self.size[0], self.size[1],
                 math.nan if self.friction is None else self.friction, self.k_plastic, self.k_elastic,
                 self.damping, self.depth, self.height, float(self.released), self.scale, self.cohesion,
