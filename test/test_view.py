@@ -129,7 +129,8 @@ def test_drive_walks_the_machine_from_its_radio_buttons(tmp_path):
 
 def test_the_command_line_tool_calls_the_services_and_reads_the_topics(capfd):
     with MachineGraph() as g:
-        worker = threading.Thread(target=g.run, args=(12.0,), kwargs={'real_time_factor': 1.0})
+        # the graph outlives the calls even on a loaded machine (each call discovers the graph anew)
+        worker = threading.Thread(target=g.run, args=(25.0,), kwargs={'real_time_factor': 1.0})
         worker.start()
         try:
             d = ['--domain', str(g.domain_id)]
