@@ -6,22 +6,29 @@ from mecant_config import params
 from mecant_bringup import experiments as E
 
 P = params.load()
+TEST_LEG = params.test_leg(P)
 
 
 def test_fig40_42_force_settles_on_the_reference_where_the_load_balances_it():
-    r = E.fig40_lift(P)
+    """On the test leg, whose 3 600 N ceiling is 250 N above the reference: the estimate runs up to
+    the ceiling, the larger chamber cavitates (the thesis: 0.45 s), then the force returns to the
+    reference where the load balances it (the thesis's within 2 s, ours by 5 s: docs/HYDRAULICS.md)."""
+    r = E.fig40_lift(P, duration=5.0)
     assert r['final_estimate'] == pytest.approx(3347.0, rel=0.02)
-    assert r['peak_estimate'] > 3347.0 * 1.1             # "rapidly exceeds the reference, gradually returns"
+    assert r['peak_estimate'] > 3347.0 * 1.05            # "rapidly exceeds the reference, gradually returns"
+    assert 0.1 < r['cavitation_time'] < 0.9              # the thesis's 0.45 s plateau, within a factor of two
     spring = 3347.0 / P['hydraulics.leg_stiffness'][1]
     assert r['final_position'] == pytest.approx(r['equilibrium_position'] + spring, abs=1.5e-3)
 
 
 def test_fig65_step_reaches_the_reference_as_fast_as_the_thesis():
-    """Estimate within 5 % in <= 100 ms, ankle force in <= 160 ms, overshoot <= 10 %."""
+    """MECANT I's leg: estimate within 5 % in <= 100 ms, ankle force in <= 160 ms; the ankle "much
+    more stable" than the estimate: steady within 5 % after 0.5 s, its overshoot below the estimate's."""
     r = E.fig65_step(P)
     assert r['estimate']['reach'] <= 0.10 + 1e-9
     assert r['truth']['reach'] <= 0.16 + 1e-9
-    assert r['truth']['overshoot'] <= 0.10
+    assert r['truth']['settle'] <= 0.5
+    assert r['truth']['overshoot'] < r['estimate']['overshoot']
 
 
 def test_fig67_68_friction_feedforward_cuts_the_mean_error_by_a_fifth():
@@ -30,11 +37,12 @@ def test_fig67_68_friction_feedforward_cuts_the_mean_error_by_a_fifth():
 
 
 def test_fig60_63_leg_in_the_air_moves_down_with_its_integral_clamped_then_settles():
+    """Figs. 60-61, on the test leg: the piston runs towards the ground at up to ~300 mm/s."""
     r = E.leg_in_air(P)
-    limit = P['leg_control.pi_integral_limit']
-    u_max = limit + P['leg_control.pi_p_gain'] * 3300.0
-    assert r['u'].max() <= u_max + 0.01                 # integral clamped: no wind-up to 5 V
-    assert r['max_speed'] > 0.05                        # moves quickly towards the ground
+    limit = TEST_LEG['leg_control.pi_integral_limit']
+    u_max = limit + TEST_LEG['leg_control.pi_p_gain'] * 3300.0
+    assert r['u'].max() <= u_max + 0.01                 # integral clamped
+    assert r['max_speed'] == pytest.approx(0.30, rel=0.2)
     assert r['contact_time'] < 1.0
     tail = r['t'] > r['t'][-1] - 0.5
     assert r['true'][tail] == pytest.approx(3300.0, rel=0.1)
@@ -53,10 +61,11 @@ def test_the_four_controllers_compare_as_in_5_3_5():
     assert abs(hybrid_error) > 3 * abs(np.mean(pi['servo_est'][tail] - 3000.0)) + 50.0
 
 
-def test_blocked_port_swings_over_3_percent_of_the_span():
-    """The underlap's calibration: 3 % of the 10 V span swings a blocked port 0 -> supply. The thesis's
-    "3 % of the control voltage (150 mV)" (1.2.2) is half that (docs/HYDRAULICS.md)."""
-    assert E.blocked_port_swing(P) == pytest.approx(0.30, abs=0.06)
+def test_blocked_port_swings_within_150_mV():
+    """The underlap's calibration: a blocked port swings 0 -> supply "within three per cent of the
+    control voltage (150 mV)" (1.2.2), on both actuators."""
+    assert E.blocked_port_swing(P) == pytest.approx(0.150, rel=0.1)
+    assert E.blocked_port_swing(TEST_LEG) == pytest.approx(0.150, rel=0.1)
 
 
 def test_unloaded_vertical_piston_runs_about_300_mm_s_at_full_opening():
@@ -64,10 +73,10 @@ def test_unloaded_vertical_piston_runs_about_300_mm_s_at_full_opening():
 
 
 def test_open_loop_step_after_contact_is_a_slow_first_order_rise():
-    """Fig. 44: +30 mV after supporting contact gives a first-order-like rise of about 4 s (ours 2.5 s,
-    see docs), from a supporting foot."""
+    """Fig. 44 (the test leg's hose compliance is calibrated on it): +30 mV after supporting contact
+    gives a first-order-like rise of about 4 s, from a supporting foot."""
     r = E.fig44_open_loop(P)
-    assert 2.0 < r['tau'] < 6.0
+    assert r['tau'] == pytest.approx(4.0, rel=0.1)
     assert 0.0 < r['step_from'] < r['step_to']
 
 

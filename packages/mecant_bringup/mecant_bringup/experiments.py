@@ -1,4 +1,8 @@
-"""The thesis's actuator experiments on the bench (Figs. 40-42, 44, 60-65, 67-68).
+"""The thesis's actuator experiments on the bench (Figs. 40-46, 53, 60-65, 67-72).
+
+Each runs on the actuator the thesis ran it on: Fig. 65 (and the unloaded speed
+of 5.4.2) on MECANT I's, the others on the test leg's (120 bar, Table 1's third
+column: :func:`mecant_config.params.test_leg`, applied here).
 
 The bench steps the model at the simulator's physics step (``sim.physics_period``,
 1 ms) unless an experiment is given ``dt``: :func:`convergence` shows every figure
@@ -17,6 +21,7 @@ from typing import Callable
 
 import numpy as np
 
+from mecant_config.params import test_leg
 from mecant_leg_ctrl.force_control import estimate_force, make_controller, make_feedforward, performance_index
 
 from mecant_sim.bench import ActuatorBench, Load, ground_load, lifted_body_load
@@ -25,7 +30,7 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
            'FIG67_SEQUENCE', 'FIG70_SEQUENCE', 'FIG71_SEQUENCE', 'THESIS_TABLE3', 'fig53_square', 'seeded_sequence',
-           'feedforward_over_sequences', 'blocked_voltage']
+           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine']
 
 VERTICAL = 1
 
@@ -79,10 +84,11 @@ def fig40_lift(p: dict, duration: float = 2.0, dt: float | None = None, p_gain: 
     with *constant* gains (``p_gain``, ``i_gain``: small P, a strong I, as
     the thesis's simulation), viscous friction 2 000 N/(m/s),
     no leakage; the carrying pressure starts too low (800 N short) with the
-    larger chamber near tank pressure.
+    larger chamber near tank pressure. On the test leg ("the case simulated resembled the case of
+    the test leg and the body it could have carried").
     """
     weight, ref = 2747.0, 3347.0
-    pp = dict(p, **{'leg_control.pi_p_gain': p_gain,
+    pp = dict(test_leg(p), **{'leg_control.pi_p_gain': p_gain,
                     'leg_control.pi_table_gain': [i_gain] * len(p['leg_control.pi_table_force']),
                     'hydraulics.viscous_friction': [2000.0, 2000.0, p['hydraulics.viscous_friction'][2]],
                     'hydraulics.leakage': 0.0})
@@ -111,8 +117,9 @@ def fig44_open_loop(p: dict, start_force: float = 1000.0, step: float = 0.03, du
 
     The step is the thesis's +30 mV, from the voltage at which the foot, on rigid ground, supports
     ``start_force`` (:func:`blocked_voltage`): on our valve 20 mV would hold the foot pulling on the
-    ground (docs/HYDRAULICS.md, Calibration and validation).
+    ground. On the test leg.
     """
+    p = test_leg(p)
     settle = 15.0
     before = blocked_voltage(p, start_force)
     bench = _bench(p, Load(x0=0.1), 0.1, start_force, dt=dt)
@@ -123,6 +130,40 @@ def fig44_open_loop(p: dict, start_force: float = 1000.0, step: float = 0.03, du
     frac = (f[i0:] - f0) / (f1 - f0)
     out['tau'] = float(t[i0 + int(np.argmax(frac >= 1 - np.exp(-1)))] - settle)
     out['step_from'], out['step_to'], out['voltage_from'] = float(f0), float(f1), float(before)
+    return out
+
+
+def _phasor(t, y, freq):
+    """Amplitude and phase [rad] of ``y``'s component at ``freq`` (least squares on a sine and cosine)."""
+    w = 2 * math.pi * freq
+    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
+    (s, c, _), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return float(math.hypot(s, c)), float(math.atan2(c, s))
+
+
+def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float = 0.2, cycles: int = 4,
+               start_force: float = 1000.0) -> dict:
+    """Figs. 45-46: the open valve driven by "a sinusoidal voltage with a 400 mV bias and a 200 mV
+    amplitude" at ``freq`` (0.5 and 2.0 Hz) after supporting contact; the thesis saw the measured
+    (ankle) force about 90 degrees behind the estimate. On the test leg, locked to its pedestal.
+
+    Returns the amplitudes of the estimate and of the ankle force at ``freq`` over the last two
+    cycles, the ankle's phase lag behind the estimate [deg] and the estimate's range.
+    """
+    p = test_leg(p)
+    settle = 5.0
+    before = blocked_voltage(p, start_force)
+    bench = _bench(p, Load(x0=0.1), 0.1, start_force)
+    duration = settle + cycles / freq
+    voltage = lambda t: before if t < settle else bias + amplitude * math.sin(2 * math.pi * freq * (t - settle))  # noqa: E731
+    out = bench.run(lambda t, n, pv: voltage(t), duration)
+    out['estimate'] = out['force']        # p_a A_a - p_b A_b (Eq. 72) at every model step
+    tail = out['t'] >= duration - 2.0 / freq
+    t = out['t'][tail] - settle
+    (amp_est, ph_est), (amp_true, ph_true) = (_phasor(t, out[k][tail], freq) for k in ('estimate', 'true'))
+    out['amplitude_estimate'], out['amplitude_true'] = amp_est, amp_true
+    out['lag_deg'] = float(np.degrees((ph_est - ph_true) % (2 * math.pi)))
+    out['estimate_range'] = (float(out['estimate'][tail].min()), float(out['estimate'][tail].max()))
     return out
 
 
@@ -215,8 +256,9 @@ def fig67_sequence(p: dict, feedforward: bool, kind: str = 'pi', sequence=FIG67_
     """Figs. 67-68: the same reference sequence with and without friction feedforward.
 
     The leg is locked to its pedestal (fixed support, 5.4.1). Returns the mean
-    absolute error of the true force (the thesis's 237.7 vs 189.1).
+    absolute error of the true force (the thesis's 237.7 vs 189.1). On the test leg.
     """
+    p = test_leg(p)
     times = np.array([s[0] for s in sequence])
     values = np.array([s[1] for s in sequence])
     ref = lambda t: float(values[np.searchsorted(times, t, side='right') - 1])  # noqa: E731
@@ -249,7 +291,9 @@ def leg_in_air(p: dict, ref: float = 3300.0, gap: float = 0.03, duration: float 
 
     The leg (its weight pulling down, +x) moves towards the ground at up to
     the valve's speed, the integral clamped; after contact the force settles.
+    On the test leg (Figs. 60-61; Figs. 62-63 are MECANT I's).
     """
+    p = test_leg(p)
     k_v = abs(p['leg.k_v'])
     mass = p['leg.mass'] * k_v ** 2                    # foot-side mass in piston units
     load = ground_load(0.05, mass, p['leg.mass'] * p['machine.gravity'] / k_v, 0.05 + gap, 2.0e7, 4.0e4)

@@ -53,7 +53,7 @@
                                    # 0.25 rad of oil at 20 bar (a leg swinging on a 0.3 Hz spring, no yaw stiffness)
       valve_gain: [0.8e-8, 2.2e-8, 1.2e-9]  # [m^3/s/(V sqrt(Pa))] k_f. Calibrated: ~300 mm/s unloaded piston at 5 V (5.3.5); rotary ~1 rad/s
       valve_deadzone: 0.02         # [V] est.: "a couple of per cent" equilibrium voltage (5.1.1)
-      valve_underlap: 0.20         # [V] null underlap: a blocked port swings 0 -> supply over 3 % of the 10 V span (Fig. 35; 1.2.2's 150 mV is half that: docs/HYDRAULICS.md)
+      valve_underlap: 0.0875       # [V] null underlap. Calibrated: a blocked port swings 0 -> supply within 150 mV, 3 % of the 5 V control voltage (1.2.2, Fig. 35)
       leakage: 0.0                 # [m^3/s/Pa] c_v of Eq. 69; zero as in the thesis's simulation (5.1.2)
       vapour_pressure: -0.95e+5     # [Pa] gauge; cavitation floor (Fig. 42)
       coulomb_friction: [200.0, 200.0, 8.0]   # [N, N, N m] sliding friction F_co (Eq. 62). est. below stiction
@@ -68,6 +68,19 @@
       accumulator_volume: 4.0e-3   # [m^3] gas volume at supply pressure. est.
       da_bits: 12                  # 12-bit DA converter, +-5 V: 2.44 mV steps (1.2.2)
       voltage_limit: 5.0           # [V] (1.2.2)
+    test_leg:
+      # The test leg of 1.2.1 (Fig. 6), on which the thesis developed the force control and ran
+      # Figs. 43-61 and 66-72: the same valves and friction as MECANT I's (hydraulics.*), a
+      # 120 bar supply, the smaller actuators of Table 1's third column and its own PI tuning.
+      # Each value here replaces hydraulics.X or leg_control.X on the bench (mecant_config.params.test_leg).
+      supply_pressure: 12.0e+6      # [Pa] 120 bar (1.2.1, Table 1)
+      area_a: [6.167e-4, 3.0e-4]    # [m^2] Hor+ 7 400 N, Ver+ 3 600 N at 120 bar (Table 1)
+      area_b: [3.0e-4, 6.167e-4]    # [m^2] Hor- 3 600 N; vertical piston side: "similar vertical and horizontal actuators" (1.2.1)
+      rot_displacement: 1.2e-5      # [m^3/rad] 144 N m / 120 bar (Table 1)
+      hose_compliance: [5.5e-12, 5.5e-12, 2.0e-13]  # [m^3/Pa] cylinders calibrated: Fig. 44's ~4 s open-loop rise (a 120 bar
+                                    # hose, softer than the machine's); rotary as the machine's
+      pi_p_gain: 1.11e-3            # [V/N] MECANT I's P in pressure terms: leg_control.pi_p_gain x 8.769/3.0 (carrying areas)
+      pi_table_gain: [4.40e-4, 2.48e-4, 2.48e-4, 2.48e-4, 2.48e-4, 2.48e-4]  # [V/(N s)] Fig. 52, written by scripts/tune_pi.py (Eq. 73)
     leg_control:
       servo_period: 0.04           # [s] 40 ms servo interval (1.2.2)
       controller: "pi"             # pi | compliance | fuzzy | hybrid (5.3)
@@ -77,7 +90,7 @@
       pi_p_gain: 3.80e-4            # [V/N] constant small P (5.3.2)
       # I-gain table over |force reference| (Fig. 52), written by scripts/tune_pi.py (Eq. 73)
       pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 20000.0]   # [N]
-      pi_table_gain: [9.49e-4, 1.39e-3, 9.49e-4, 4.40e-4, 1.69e-4, 9.49e-5]  # [V/(N s)]
+      pi_table_gain: [9.49e-4, 1.15e-3, 7.83e-4, 2.48e-4, 7.83e-5, 7.83e-5]  # [V/(N s)]
       pi_reschedule: 0.10          # re-schedule the I-gain when the reference changes by more than 10 % (5.3.2)
       pi_integral_limit: 2.0       # [V] clamp of the integral term (5.3.2, Fig. 62-63)
       compliance_p: 4.0e-6         # [m/N] 0.0040 mm/N (5.3.1, Fig. 48)
@@ -99,8 +112,8 @@
       # for small changes then large changes, row per class.
       ff_force_classes: [260.0, 1100.0, 2100.0, 3600.0]   # [N]
       ff_change_limit: 450.0       # [N]
-      ff_small_change: [-50.0, 25.0, -50.0, -50.0, -50.0, -50.0, -50.0, -25.0]  # [N]
-      ff_large_change: [125.0, -600.0, 200.0, -125.0, 175.0, -75.0, 175.0, -50.0]  # [N]
+      ff_small_change: [-200.0, 225.0, -225.0, 225.0, -250.0, 225.0, 200.0, 325.0]  # [N]
+      ff_large_change: [-175.0, -600.0, -225.0, 250.0, -275.0, 275.0, -275.0, 600.0]  # [N]
       # Fig. 73 curve: Coulomb + viscous, 15 % below the identified friction (5.4.2)
       ff_coulomb: [170.0, 170.0, 6.8]           # [N, N, N m]
       ff_viscous: [1700.0, 1700.0, 42.0]        # [N/(m/s), N/(m/s), N m/(rad/s)]

@@ -16,7 +16,8 @@ from typing import Any, Mapping
 
 import yaml
 
-__all__ = ['Spec', 'SCHEMA', 'ParameterError', 'default_path', 'load', 'validate', 'flatten', 'check_value', 'parse_overrides']
+__all__ = ['Spec', 'SCHEMA', 'ParameterError', 'default_path', 'load', 'validate', 'flatten', 'check_value', 'parse_overrides',
+           'test_leg']
 
 
 class ParameterError(ValueError):
@@ -89,6 +90,14 @@ SCHEMA: dict[str, Spec] = {
     'hydraulics.accumulator_volume': _f('accumulator gas volume [m^3]', 1e-5, 0.1),
     'hydraulics.da_bits': Spec(int, 'DA converter resolution [bits] (1.2.2)', 4, 24),
     'hydraulics.voltage_limit': _f('valve voltage limit [V] (1.2.2)', 0.1, 10.0),
+    'test_leg.supply_pressure': _f('test leg: supply pressure [Pa] (1.2: 120 bar)', 1e6, 4e7),
+    'test_leg.area_a': _l('test leg: a-chamber areas, horizontal and vertical [m^2] (Table 1, 120 bar)', 2, 1e-5, 1e-2),
+    'test_leg.area_b': _l('test leg: b-chamber areas, horizontal and vertical [m^2] (Table 1, 120 bar)', 2, 1e-5, 1e-2),
+    'test_leg.rot_displacement': _f('test leg: rotary motor displacement [m^3/rad] (Table 1, 120 bar)', 1e-7, 1e-3),
+    'test_leg.hose_compliance': _l('test leg: hose compliance per chamber [m^3/Pa], per axis (Fig. 44)', 3, 0.0, 1e-9),
+    'test_leg.pi_p_gain': _f('test leg: PI proportional gain [V/N] (5.3.2)', 0.0, 1e-2),
+    'test_leg.pi_table_gain': _l('test leg: I-gain table over leg_control.pi_table_force [V/(N s)] (Fig. 52)', None,
+                                 0.0, 1e-1),
     'leg_control.servo_period': _f('leg servo interval [s] (1.2.2)', 0.001, 0.2),
     'leg_control.controller': Spec(str, 'force controller (5.3)', choices=('pi', 'compliance', 'fuzzy', 'hybrid'),
                                    read_only=False),
@@ -318,6 +327,8 @@ def validate(flat: Mapping[str, Any]) -> dict[str, Any]:
     out = {name: check_value(name, SCHEMA[name], flat[name]) for name in SCHEMA}
     if len(out['leg_control.pi_table_force']) != len(out['leg_control.pi_table_gain']):
         raise ParameterError('leg_control.pi_table_gain: must have as many entries as pi_table_force')
+    if len(out['leg_control.pi_table_force']) != len(out['test_leg.pi_table_gain']):
+        raise ParameterError('test_leg.pi_table_gain: must have as many entries as leg_control.pi_table_force')
     if any(b <= a for a, b in zip(out['leg_control.pi_table_force'], out['leg_control.pi_table_force'][1:])):
         raise ParameterError('leg_control.pi_table_force: breakpoints must increase')
     for key in ('leg.s_r_range', 'leg.s_v_range', 'body_control.altitude_range'):
@@ -372,3 +383,18 @@ def load(path: str | os.PathLike | None = None, overrides: Mapping[str, Any] | N
     flat = flatten(tree)
     flat.update(overrides or {})
     return validate(flat)
+
+
+def test_leg(p: Mapping[str, Any]) -> dict[str, Any]:
+    """The parameters with the test leg's actuators in place of MECANT I's (1.2.1, Table 1).
+
+    The thesis developed its force control on a test leg (120 bar, smaller actuators, its own
+    PI tuning) and ran Figs. 43-61 and 66-72 on it; each ``test_leg.X`` replaces
+    ``hydraulics.X`` or ``leg_control.X``. Applying it twice gives the same parameters.
+    """
+    out = dict(p)
+    for name, value in p.items():
+        if name.startswith('test_leg.'):
+            key = name.split('.', 1)[1]
+            out[f'hydraulics.{key}' if f'hydraulics.{key}' in SCHEMA else f'leg_control.{key}'] = value
+    return out
