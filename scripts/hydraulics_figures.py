@@ -5,9 +5,10 @@
 
 Prints, each with the thesis's value next to ours:
   calibration (Fig. 35 pressure gain, 5.3.5 speed, Fig. 44 open-loop rise),
-  Figs. 40-42 (lifting the body with 600 N extra), Fig. 65 (1 000 -> 6 000 N),
-  Figs. 60-63 (force control started in the air), Figs. 67-68 (friction
-  feedforward), the four controllers of 5.3 on one step set (5.3.5), the
+  Figs. 40-42 (lifting the body with 600 N extra), Figs. 45-46 (sinusoidal
+  voltage), Fig. 65 (1 000 -> 6 000 N), Figs. 60-63 (force control started in
+  the air), Figs. 67-72 (friction feedforward), the four controllers of 5.3 on
+  one step set (5.3.5), the
   calibration and validation table (which figure fits a parameter, which is
   held out, and the error of each), and last the convergence table: every bench figure at the thesis's 2 ms step,
   at the bench's (the simulator's physics step, 1 ms) and at a quarter of it.
@@ -29,8 +30,11 @@ SEQUENCES = range(20)     # the seeded reference sequences the feedforward is ju
 
 
 def fig40(p, out):
-    r = E.fig40_lift(p)
-    print(f'Figs. 40-42  ref 3347 N: final estimate {r["final_estimate"]:.0f} N, peak {r["peak_estimate"]:.0f} N '
+    r2 = E.fig40_lift(p)
+    r = E.fig40_lift(p, duration=5.0)
+    r['estimate_at_2s'] = r2['final_estimate']
+    print(f'Figs. 40-42  ref 3347 N (test leg, 3600 N ceiling): estimate {r2["final_estimate"]:.0f} N at 2 s, '
+          f'{r["final_estimate"]:.0f} N at 5 s, peak {r["peak_estimate"]:.0f} N '
           f'(thesis: exceeds, then returns); piston {1e3 * r["final_position"]:.1f} mm '
           f'(opposing force = reference at {1e3 * r["equilibrium_position"]:.1f} mm + spring); '
           f'cavitation {r["cavitation_time"]:.2f} s, lowest chamber {r["min_pressure"] / 1e5:.2f} bar, '
@@ -77,6 +81,18 @@ def calibration(p, out):
     fig.savefig(out / 'fig44_open_loop.png', dpi=110)
     plt.close(fig)
     return {'speed': speed, 'swing': swing, 'fig44': r}
+
+
+def fig45(p):
+    rows = {}
+    for freq in (0.5, 2.0):
+        r = E.fig45_sine(p, freq)
+        lo, hi = r['estimate_range']
+        rows[freq] = r
+        print(f'Figs. 45-46  {freq} Hz, 400 +- 200 mV: estimate {lo:.0f} .. {hi:.0f} N (amplitude '
+              f'{r["amplitude_estimate"]:.0f} N), ankle amplitude {r["amplitude_true"]:.0f} N, ankle behind the '
+              f'estimate {r["lag_deg"]:.0f} deg (thesis ~90)')
+    return rows
 
 
 def fig65(p, out):
@@ -160,7 +176,8 @@ def fig67(p, out):
         figs[name] = 1 - with_ / without
         print(f'             {name}: {without:.1f} N without, {with_:.1f} N with feedforward '
               f'({100 * figs[name]:.0f} % less; thesis: "greatly improved")')
-    return {'cut': 1 - on['mae'] / off['mae'], 'cuts': cuts['ours (identified on single steps)'], 'figs': figs}
+    return {'cut': 1 - on['mae'] / off['mae'], 'off': off['mae'], 'on': on['mae'],
+            'cuts': cuts['ours (identified on single steps)'], 'figs': figs}
 
 
 def controllers(p):
@@ -173,21 +190,25 @@ def controllers(p):
               f'{m["rms"]:9.0f}{m["oscillation"]:9.0f}{m["index"]:10.3g}')
 
 
-def validation(cal, f40, f65, air, f67):
+def validation(cal, f40, f45, f65, air, f67):
     """The calibration and validation table (docs/HYDRAULICS.md): figure, thesis, ours, error, role."""
     cuts = f67['cuts']
     rows = [
         ('5.4.2: vertical speed in the air [mm/s]', 300.0, 1e3 * cal['speed'], 'fitted: valve_gain'),
         ('1.2.2 / Fig. 35: blocked port swing 0 -> supply [mV]', 150.0, 1e3 * cal['swing'],
-         'fitted: valve_underlap (to 3 % of the 10 V span; the thesis: 3 % of 5 V)'),
+         'fitted: valve_underlap'),
         ('Fig. 65: estimate reach [ms]', 100.0, 1e3 * f65['estimate']['reach'],
-         'fitted: pi_p_gain, hose_compliance'),
-        ('Fig. 44: open-loop rise [s]', 4.0, cal['fig44']['tau'], 'held out'),
-        ('Figs. 40-42: settled estimate [N]', 3347.0, f40['final_estimate'], 'held out'),
-        ('Fig. 42: cavitation plateau [s]', 0.45, f40['cavitation_time'], 'held out'),
+         "fitted: pi_p_gain, MECANT I's hose_compliance"),
+        ('Fig. 44 (test leg): open-loop rise [s]', 4.0, cal['fig44']['tau'], "fitted: the test leg's hose_compliance"),
+        ('Figs. 40-42 (test leg): estimate at 2 s [N]', 3347.0, f40['estimate_at_2s'], 'held out'),
+        ('  the same at 5 s [N]', 3347.0, f40['final_estimate'], 'held out'),
+        ('Fig. 42 (test leg): cavitation plateau [s]', 0.45, f40['cavitation_time'], 'held out'),
+        ('Figs. 45-46 (test leg): ankle behind the estimate, 2 Hz [deg]', 90.0, f45[2.0]['lag_deg'], 'held out'),
         ('Fig. 65: ankle reach, sampled as the estimate [ms]', 160.0, 1e3 * f65['truth_sampled']['reach'],
          'held out'),
-        ('Figs. 60-61: top speed in the air [mm/s]', 300.0, 1e3 * air['max_speed'], 'held out'),
+        ('Figs. 60-61 (test leg): top speed in the air [mm/s]', 300.0, 1e3 * air['max_speed'], 'held out'),
+        ('Fig. 67 (test leg): error without feedforward [N]', 237.7, f67['off'], 'held out'),
+        ('Fig. 68 (test leg): error with feedforward [N]', 189.1, f67['on'], 'held out'),
         ('Figs. 67-68: feedforward error cut [%]', 20.0, 100 * f67['cut'], 'held out'),
         (f'  the same, mean over {len(cuts)} seeded sequences [%]', 20.0, 100 * cuts.mean(), 'held out'),
         *((f'{name}: feedforward error cut [%]', 20.0, 100 * cut, 'held out (thesis: "greatly improved")')
@@ -220,13 +241,13 @@ def main():
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     p = P.load()
-    cal, f40 = calibration(p, args.out), fig40(p, args.out)
+    cal, f40, f45 = calibration(p, args.out), fig40(p, args.out), fig45(p)
     f65, air, f67 = fig65(p, args.out), in_air(p, args.out), fig67(p, args.out)
     controllers(p)
     square = E.fig53_square(p)
     print('Fig. 53      square wave 2000 / 1000 N, ankle less estimate (thesis: the ankle exceeds it): '
           + ', '.join(f'{level:.0f} N: {r["ankle_minus_estimate"]:+.0f} N' for level, r in square.items()))
-    validation(cal, f40, f65, air, f67)
+    validation(cal, f40, f45, f65, air, f67)
     convergence(p)
     print(f'plots in {args.out}/')
 

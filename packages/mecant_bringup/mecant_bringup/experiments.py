@@ -370,7 +370,7 @@ CONVERGENCE = {
     (lambda p, dt: unloaded_speed(p, VERTICAL, dt=dt)): {'unloaded speed at 5 V [mm/s]': lambda r: 1e3 * r},
     (lambda p, dt: fig44_open_loop(p, dt=dt)): {'Fig. 44 rise time [s]': lambda r: r['tau'],
                                                'Fig. 44 force after the step [N]': lambda r: r['step_to']},
-    (lambda p, dt: fig40_lift(p, dt=dt)): {'Figs. 40-42 peak estimate [N]': lambda r: r['peak_estimate'],
+    (lambda p, dt: fig40_lift(p, duration=5.0, dt=dt)): {'Figs. 40-42 peak estimate [N]': lambda r: r['peak_estimate'],
                                           'Figs. 40-42 final estimate [N]': lambda r: r['final_estimate']},
     (lambda p, dt: fig65_step(p, dt=dt)): {'Fig. 65 estimate reach [ms]': lambda r: 1e3 * r['estimate']['reach'],
                                           'Fig. 65 ankle reach [ms]': lambda r: 1e3 * r['truth']['reach'],

@@ -105,7 +105,10 @@
       fuzzy_w: 1.0                 # W of Fig. 55: relative width of the output area
       hybrid_force_gain: 3.0e-4    # [V/N] K_f of Eq. 76
       hybrid_position_gain: 20.0   # [V/m] K_p of Eq. 76
-      friction_feedforward: true   # static + viscous friction feedforward (5.4)
+      friction_feedforward: false  # per-actuator friction feedforward (5.4), off on the machine as on the thesis's ("friction
+                                   # compensation for the body instead of all axes gave more stable control results",
+                                   # 5.4; body_control.k_fric, Eq. 21): with Table 3 on every leg the altitude loop keeps
+                                   # PM 29 deg / GM 3 dB (without: 56 deg / 14 dB, scripts/identify_loops.py). The bench turns it on
       ff_duration: 0.36            # [s] duration of the static compensation (5.4.1)
       # Table 3 (vertical actuator of the test leg): classes of the new |reference|,
       # a change limit, and compensation [N] for (decrease, increase) of |F|,
