@@ -225,11 +225,11 @@ def convergence(p):
     bench = p['sim.physics_period']
     quarter = min(steps)
     print(f'convergence  the bench figures at each model step (bench: {1e3 * bench:g} ms; '
-          f'change: {1e3 * bench:g} ms against {1e3 * quarter:g} ms):')
+          f'change: {1e3 * bench:g} ms against {1e3 * quarter:g} ms, of the value or of the step):')
     print(f'             {"figure":42s}' + ''.join(f'{f"{1e3 * dt:g} ms":>10s}' for dt in steps) + f'{"change":>9s}')
     worst = 0.0
-    for name, row in table.items():
-        change = abs(row[bench] - row[quarter]) / abs(row[quarter])
+    for name, row in table.items():   # a figure in % of a step (an overshoot) changes by points of that step
+        change = abs(row[bench] - row[quarter]) / (100.0 if name.endswith('[%]') else abs(row[quarter]))
         worst = max(worst, change)
         print(f'             {name:42s}' + ''.join(f'{v:10.4g}' for v in row.values()) + f'{100 * change:8.1f}%')
     print(f'             largest change {100 * worst:.1f} % (goal <= 3 %)')

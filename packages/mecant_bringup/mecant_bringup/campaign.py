@@ -27,7 +27,9 @@ fraction of the cost. Its row holds the run file, seed, variant, parameter
 set, overrides, code version (``git describe``), the truth digest and every
 metric; a row is a function of its case, so re-running one case gives the
 same numbers. Rows are appended to ``cases.jsonl`` as cases finish: an
-interrupted campaign restarted runs only the missing cases.
+interrupted campaign restarted runs only the missing cases. A case's key
+holds a hash of the parameter file's values, so a changed YAML runs every
+case again.
 
 Cases go to any :class:`concurrent.futures.Executor`: a process pool sized to
 the cores by default, or ``dask.distributed``'s (``Client(address).get_executor()``).
@@ -98,6 +100,7 @@ class Case:
     overrides: tuple            # ((name, value), ...) params: the variant's, then the parameter set's
     scenario: str               # the scenario, as JSON of its changes (see :func:`scenario_of`)
     metrics: tuple
+    machine: str = ''           # hash of the parameter file's values: a changed YAML runs the case again
 
     @property
     def key(self) -> str:
@@ -185,6 +188,7 @@ def load_campaign(path: str | os.PathLike) -> Campaign:
 
 def expand(c: Campaign) -> list[Case]:
     """The grid: runs x variants x parameter sets x seeds."""
+    machine = hashlib.sha256(json.dumps(P.load(), sort_keys=True).encode()).hexdigest()[:16]
     cases = []
     for name in c.runs:
         run = load_run(name)
@@ -195,7 +199,8 @@ def expand(c: Campaign) -> list[Case]:
                                'terrain_seed': seed if v.seeded_terrain else None, 'scenario': v.scenario}
                     cases.append(Case(name, seed, v.name, pname, c.duration or run.duration,
                                       tuple(sorted({**v.set, **pset}.items(), key=lambda kv: kv[0])),
-                                      json.dumps(changes, sort_keys=True), tuple(c.metrics or run.metrics)))
+                                      json.dumps(changes, sort_keys=True), tuple(c.metrics or run.metrics),
+                                      machine))
     return cases
 
 

@@ -30,11 +30,15 @@ def machine():
 
 def test_a_foot_pressed_into_soil_sinks_and_keeps_its_sinkage_when_lifted(machine):
     m = machine('soft_soil')
-    m.run(1.5)
-    loaded = m.sim.truth().sinkage[0]
+    samples = []
+    m.run(1.5, lambda t: samples.append((m.sim.truth().sinkage[0], m.sim.truth().foot_force[0, 2])))
+    sinkage, force = np.array(samples).T
+    deepest = int(np.argmax(sinkage))
+    loaded = sinkage[deepest]
     bog = m.sim.terrain.patch('bog')
-    # on the virgin curve the bog carries k_plastic x sinkage: the soil law in the closed loop
-    assert loaded == pytest.approx(m.sim.truth().foot_force[0, 2] / bog.k_plastic, rel=0.05)
+    # at its deepest the foot is at rest on the virgin curve, where the bog carries k_plastic x
+    # sinkage (the soil's damping adds to it while the foot still sinks): the soil law in the closed loop
+    assert loaded == pytest.approx(force[deepest] / bog.k_plastic, rel=0.05)
     assert loaded == pytest.approx(0.15, abs=0.03)           # the bog: ~150 mm under its share (2.3)
     assert 0.01 < m.sim.truth().sinkage[2] < 0.08            # moss: tens of mm
     lift = m.sim.truth().foot_position[0] - m.sim.truth().position

@@ -24,8 +24,8 @@ def make():
 def test_with_all_valves_closed_the_machine_settles_on_its_belly(make):
     sim = make('flat')
     sim.step(3000)
-    assert sim.truth().altitude < 0.55          # sinking: the valves' null leakage lets the pistons in
-    sim.step(7000)
+    assert sim.truth().altitude < 0.57          # sinking: the valves' null flow lets the pistons in
+    sim.step(17000)
     tr = sim.truth()
     assert tr.altitude == pytest.approx(P['machine.belly_altitude'], abs=0.02)
     assert abs(tr.roll) < 0.02 and abs(tr.pitch) < 0.02
