@@ -285,13 +285,16 @@ def fig53_square(p: dict, high: float = 2000.0, low: float = 1000.0, hold: float
             for level in (high, low)}
 
 
-def leg_in_air(p: dict, ref: float = 3300.0, gap: float = 0.03, duration: float = 3.0,
+def leg_in_air(p: dict, ref: float = 3300.0, gap: float = 0.06, duration: float = 3.0,
                dt: float | None = None) -> dict:
     """Figs. 60-63: force control started with the foot in the air ``gap`` [piston m] above ground.
 
     The leg (its weight pulling down, +x) moves towards the ground at up to
     the valve's speed, the integral clamped; after contact the force settles.
-    On the test leg (Figs. 60-61; Figs. 62-63 are MECANT I's).
+    The thesis gives no gap; 60 mm (240 mm at the foot) is enough for the leg to
+    reach its top speed before it lands (at 30 mm it still accelerates; the top
+    speed is the same at 100 mm). On the test leg (Figs. 60-61; Figs. 62-63 are
+    MECANT I's).
     """
     p = test_leg(p)
     k_v = abs(p['leg.k_v'])

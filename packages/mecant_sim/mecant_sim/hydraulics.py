@@ -266,7 +266,7 @@ def _deriv(x, v, pa, pb, u, ps, xl, vl, c, sh):
 @njit
 def _rk4(dt, voltage, xl, vl, ps, x, v, pa, pb, force, table, shared):
     """One classical RK4 step of every actuator in place (valve amplifier: clip to the voltage limit,
-    then the dead zone), ``force`` the leg-spring force after it; returns the supply flow."""
+    then the dead zone), ``force`` the leg-spring force over it (Fig. 38); returns the supply flow."""
     total = 0.0
     limit, deadzone = shared[7], shared[8]
     for i in range(x.shape[0]):
@@ -283,6 +283,14 @@ def _rk4(dt, voltage, xl, vl, ps, x, v, pa, pb, force, table, shared):
                     u, ps, xl[i], vl[i], c, shared)
         k4 = _deriv(x0 + dt * k3[0], v0 + dt * k3[1], a0 + dt * k3[2], b0 + dt * k3[3],
                     u, ps, xl[i], vl[i], c, shared)
+        # the leg-spring force at the four stages, RK4-weighted: the step's mean force (impulse / dt),
+        # what the load receives over the step; the force at the end alone aliases the stiff
+        # piston-on-spring mode and is only first-order accurate in dt
+        k_leg, c_leg = c[9], c[10]
+        force[i] = (k_leg * (x0 - xl[i]) + c_leg * (v0 - vl[i])
+                    + 2.0 * (k_leg * (x0 + 0.5 * dt * k1[0] - xl[i]) + c_leg * (v0 + 0.5 * dt * k1[1] - vl[i]))
+                    + 2.0 * (k_leg * (x0 + 0.5 * dt * k2[0] - xl[i]) + c_leg * (v0 + 0.5 * dt * k2[1] - vl[i]))
+                    + k_leg * (x0 + dt * k3[0] - xl[i]) + c_leg * (v0 + dt * k3[1] - vl[i])) / 6.0
         xn = x0 + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
         vn = v0 + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
         lo, hi = c[2], c[3]
@@ -292,7 +300,6 @@ def _rk4(dt, voltage, xl, vl, ps, x, v, pa, pb, force, table, shared):
         v[i] = vn
         pa[i] = min(max(a0 + dt / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2]), shared[4]), shared[5])
         pb[i] = min(max(b0 + dt / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3]), shared[4]), shared[5])
-        force[i] = c[9] * (x[i] - xl[i]) + c[10] * (v[i] - vl[i])     # through the leg compliance (Fig. 38)
         total += (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4]) / 6.0
     return total
 
