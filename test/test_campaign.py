@@ -11,6 +11,7 @@ from mecant_bringup import campaign as C
 from mecant_bringup.campaign_table import write_table
 from mecant_bringup.graph import record_run
 from mecant_bringup.runs import load_run
+from mecant_config import params as P
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SMOKE = C.load_campaign(ROOT / 'campaigns' / 'smoke.yaml')
@@ -100,3 +101,13 @@ def test_the_offline_runner_gives_the_graphs_metrics(tmp_path):
         assert v == pytest.approx(graph[k], rel=0.01, abs=1e-3), k
     assert {k: m['ok'] for k, m in row['metrics'].items()} == \
         {k: v[2] for k, v in A.evaluate(s, run.metrics, run.settle).items()}
+
+
+def test_a_changed_parameter_file_runs_every_case_again(tmp_path, monkeypatch):
+    """A case's key holds the parameter file's values: rows of another YAML are not reused."""
+    before = {k.key for k in C.expand(SMOKE)}
+    changed = tmp_path / 'p.yaml'
+    changed.write_text(P.default_path().read_text().replace('valve_deadzone: 0.02', 'valve_deadzone: 0.03', 1))
+    monkeypatch.setenv('MECANT_PARAMS', str(changed))
+    after = {k.key for k in C.expand(SMOKE)}
+    assert len(after) == len(before) and not after & before

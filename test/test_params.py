@@ -63,3 +63,20 @@ def test_command_line_overrides_are_numbers_checked_against_the_schema():
                         ('gait.swing_time=[1', 'not YAML'), ('gait.swing_time=-1', 'outside')):
         with pytest.raises(P.ParameterError, match=match):
             P.parse_overrides([item])
+
+
+def test_the_test_leg_replaces_the_machines_actuator_and_tuning_only():
+    p = P.load()
+    leg = P.test_leg(p)
+    assert leg['hydraulics.supply_pressure'] == p['test_leg.supply_pressure'] != p['hydraulics.supply_pressure']
+    assert leg['hydraulics.area_a'] == p['test_leg.area_a']
+    assert leg['leg_control.pi_table_gain'] == p['test_leg.pi_table_gain']
+    assert leg['leg_control.pi_p_gain'] == p['test_leg.pi_p_gain']
+    assert leg['hydraulics.valve_gain'] == p['hydraulics.valve_gain']          # the same valves
+    assert P.test_leg(leg) == leg                                                # idempotent
+    assert P.load()['hydraulics.area_a'] == p['hydraulics.area_a']              # the machine's untouched
+
+
+def test_a_test_leg_table_of_the_wrong_length_is_named():
+    with pytest.raises(P.ParameterError, match='test_leg.pi_table_gain'):
+        P.load(overrides={'test_leg.pi_table_gain': [1e-3] * 5})

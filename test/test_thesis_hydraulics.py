@@ -97,3 +97,16 @@ def test_friction_feedforward_cuts_the_error_on_average_over_seeded_sequences():
     of the mean (our spread over sequences: std ~19 %)."""
     cuts = E.feedforward_over_sequences(P, range(20), {'ours': {}})['ours']
     assert cuts.mean() >= 0.20 - 2 * cuts.std() / np.sqrt(len(cuts))
+
+
+def test_figs_45_46_excitation_drives_the_blocked_test_leg_to_its_ceiling():
+    """Why Figs. 45-46's phase is not reproduced (docs/HYDRAULICS.md): at 0.5 Hz the 400 +- 200 mV lies
+    beyond the valve's 150 mV swing, so the blocked test leg's estimate sits at its ceiling
+    (supply x carrying area); at 2 Hz it swings, the ankle in phase with it (the thesis: 90 deg behind)."""
+    ceiling = TEST_LEG['hydraulics.supply_pressure'] * TEST_LEG['hydraulics.area_a'][1]
+    slow = E.fig45_sine(P, 0.5)
+    assert min(slow['estimate_range']) > 0.99 * ceiling
+    fast = E.fig45_sine(P, 2.0)
+    assert fast['amplitude_estimate'] > 50.0
+    assert fast['amplitude_true'] == pytest.approx(fast['amplitude_estimate'], rel=0.1)
+    assert min(fast['lag_deg'], 360.0 - fast['lag_deg']) < 20.0

@@ -116,3 +116,26 @@ def test_hose_compliance_is_per_axis_and_slows_the_pressure_rise():
     own, lumped = rise_time(a), rise_time(a.with_(hose_c=np.full(3, P['hydraulics.hose_compliance'][1])))
     oil = (P['hydraulics.hose_volume'] + a.area_a[2] * 0.5 * (a.hi[2] - a.lo[2])) / P['hydraulics.bulk_modulus']
     assert lumped / own == pytest.approx((oil + P['hydraulics.hose_compliance'][1]) / (oil + a.hose_c[2]), rel=0.15)
+
+
+def test_a_mass_pushed_through_the_stiff_leg_spring_converges_in_the_step():
+    """The load receives the leg-spring force over the step (RK4-weighted), so a mass driven through
+    the stiff spring moves alike at the simulator's 1 ms and at a quarter of it (the force at the end
+    of the step alone made this 10 % first-order error)."""
+    a = ActuatorParams.from_params(params.test_leg(P), axes=(1,))
+    moved = []
+    for dt in (1e-3, 2.5e-4):
+        bench = ActuatorBench(a, Load(x0=0.05, mass=50.0), x0=0.05, force0=0.0, dt=dt)
+        moved.append(bench.run(lambda t, now, prev: 3.0, 0.2)['x'][-1] - 0.05)
+    assert moved[0] > 0.02
+    assert moved[0] == pytest.approx(moved[1], rel=1e-3)
+
+
+def test_the_test_leg_pushes_table_1s_120_bar_forces():
+    """Table 1's third column: Hor+ 7 400 N, Hor- 3 600 N, Ver+ 3 600 N, Rot 144 N m at 120 bar."""
+    leg = params.test_leg(P)
+    m = HydraulicModel(ActuatorParams.from_params(leg, axes=(0, 1, 2)))
+    p = leg['hydraulics.supply_pressure']
+    assert p == pytest.approx(120e5)
+    assert m.force(np.full(3, p), np.zeros(3)) == pytest.approx([7400, 3600, 144], rel=0.005)
+    assert -m.force(np.zeros(3), np.full(3, p))[0] == pytest.approx(3600, rel=0.005)
