@@ -85,13 +85,17 @@ def calibration(p, out):
 
 def fig45(p):
     rows = {}
-    for freq in (0.5, 2.0):
-        r = E.fig45_sine(p, freq)
-        lo, hi = r['estimate_range']
-        rows[freq] = r
-        print(f'Figs. 45-46  {freq} Hz, 400 +- 200 mV: estimate {lo:.0f} .. {hi:.0f} N (amplitude '
-              f'{r["amplitude_estimate"]:.0f} N), ankle amplitude {r["amplitude_true"]:.0f} N, ankle behind the '
-              f'estimate {r["lag_deg"]:.0f} deg (thesis ~90)')
+    for support in (None, (200.0, 2.3e5), (3000.0, 2.3e5)):
+        for freq in (0.5, 2.0):
+            r = E.fig45_sine(p, freq, support=support)
+            lo, hi = r['estimate_range']
+            if support is None:
+                rows[freq] = r
+            where = 'rigid pedestal' if support is None else f'pedestal {support[0]:.0f} kg on {support[1]:.1e} N/m'
+            lag = (f'ankle behind the estimate {min(r["lag_deg"], 360 - r["lag_deg"]):.0f} deg (thesis ~90)'
+                   if r['amplitude_estimate'] > 5.0 else 'no swing to compare (thesis: ankle ~90 deg behind)')
+            print(f'Figs. 45-46  {freq} Hz, 400 +- 200 mV, {where}: estimate {lo:.0f} .. {hi:.0f} N (amplitude '
+                  f'{r["amplitude_estimate"]:.0f} N), ankle amplitude {r["amplitude_true"]:.0f} N, {lag}')
     return rows
 
 

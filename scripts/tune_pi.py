@@ -129,7 +129,7 @@ def main():
         for force in p['leg_control.pi_table_force']:
             if force > 0.9 * strongest:     # beyond what the actuator can push: keep the last gain
                 tables[name].append(tables[name][-1])
-                print(f'  |F| = {force:8.0f} N   beyond the actuator ({strongest:.0f} N): I as below')
+                print(f'  |F| = {force:8.0f} N   beyond the actuator ({strongest:.0f} N): I as the row above')
                 continue
             gain, index = tune_gain(q, force)
             tables[name].append(gain)

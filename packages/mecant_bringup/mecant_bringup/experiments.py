@@ -142,10 +142,12 @@ def _phasor(t, y, freq):
 
 
 def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float = 0.2, cycles: int = 4,
-               start_force: float = 1000.0) -> dict:
+               start_force: float = 1000.0, support: tuple[float, float] | None = None) -> dict:
     """Figs. 45-46: the open valve driven by "a sinusoidal voltage with a 400 mV bias and a 200 mV
     amplitude" at ``freq`` (0.5 and 2.0 Hz) after supporting contact; the thesis saw the measured
-    (ankle) force about 90 degrees behind the estimate. On the test leg, locked to its pedestal.
+    (ankle) force about 90 degrees behind the estimate. On the test leg, locked to its pedestal:
+    rigid, or with ``support`` = (mass [kg], stiffness [N/m], both in piston units) a pedestal
+    that yields (Fig. 60: "partly lifted by the leg, because it was not attached to the floor").
 
     Returns the amplitudes of the estimate and of the ankle force at ``freq`` over the last two
     cycles, the ankle's phase lag behind the estimate [deg] and the estimate's range.
@@ -153,7 +155,11 @@ def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float =
     p = test_leg(p)
     settle = 5.0
     before = blocked_voltage(p, start_force)
-    bench = _bench(p, Load(x0=0.1), 0.1, start_force)
+    if support is None:
+        bench = _bench(p, Load(x0=0.1), 0.1, start_force)
+    else:
+        mass, stiffness = support
+        bench = _bench(p, Load(x0=0.1, mass=mass, force=lambda x, v: -stiffness * (x - 0.1) - 2.0e3 * v), 0.1, 0.0)
     duration = settle + cycles / freq
     voltage = lambda t: before if t < settle else bias + amplitude * math.sin(2 * math.pi * freq * (t - settle))  # noqa: E731
     out = bench.run(lambda t, n, pv: voltage(t), duration)
@@ -374,7 +380,7 @@ CONVERGENCE = {
     (lambda p, dt: fig44_open_loop(p, dt=dt)): {'Fig. 44 rise time [s]': lambda r: r['tau'],
                                                'Fig. 44 force after the step [N]': lambda r: r['step_to']},
     (lambda p, dt: fig40_lift(p, duration=5.0, dt=dt)): {'Figs. 40-42 peak estimate [N]': lambda r: r['peak_estimate'],
-                                          'Figs. 40-42 final estimate [N]': lambda r: r['final_estimate']},
+                                          'Figs. 40-42 estimate at 5 s [N]': lambda r: r['final_estimate']},
     (lambda p, dt: fig65_step(p, dt=dt)): {'Fig. 65 estimate reach [ms]': lambda r: 1e3 * r['estimate']['reach'],
                                           'Fig. 65 ankle reach [ms]': lambda r: 1e3 * r['truth']['reach'],
                                           'Fig. 65 ankle overshoot [%]': lambda r: 100 * r['truth']['overshoot']},
