@@ -287,7 +287,9 @@ def run_campaign(c: Campaign, out: pathlib.Path, executor: Executor, *, limit: i
         tmp = path.with_suffix('.tmp')
         tmp.write_text(''.join(json.dumps(r, sort_keys=True) + '\n' for r in done.values()))
         tmp.replace(path)
-    todo = [k for k in expand(c) if k.key not in done]
+    cases = expand(c)
+    todo = [k for k in cases if k.key not in done]
+    found = len(cases) - len(todo)            # rows of other parameter files stay, unused
     if limit is not None:
         todo = todo[:limit]
     version = code_version()
@@ -299,4 +301,4 @@ def run_campaign(c: Campaign, out: pathlib.Path, executor: Executor, *, limit: i
             os.fsync(f.fileno())
             if progress is not None:
                 progress(k, len(todo))
-    return len(todo), len(done)
+    return len(todo), found
