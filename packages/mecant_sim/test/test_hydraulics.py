@@ -121,7 +121,7 @@ def test_hose_compliance_is_per_axis_and_slows_the_pressure_rise():
 def test_a_mass_pushed_through_the_stiff_leg_spring_converges_in_the_step():
     """The load receives the leg-spring force over the step (RK4-weighted), so a mass driven through
     the stiff spring moves alike at the simulator's 1 ms and at a quarter of it (the force at the end
-    of the step alone made this 10 % first-order error)."""
+    of the step alone gives a 10 % first-order error here)."""
     a = ActuatorParams.from_params(params.test_leg(P), axes=(1,))
     moved = []
     for dt in (1e-3, 2.5e-4):
