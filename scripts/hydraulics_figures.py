@@ -30,10 +30,8 @@ SEQUENCES = range(20)     # the seeded reference sequences the feedforward is ju
 
 
 def fig40(p, out):
-    r2 = E.fig40_lift(p)
-    r = E.fig40_lift(p, duration=5.0)
-    r['estimate_at_2s'] = r2['final_estimate']
-    print(f'Figs. 40-42  ref 3347 N (test leg, 3600 N ceiling): estimate {r2["final_estimate"]:.0f} N at 2 s, '
+    r = E.fig40_lift(p)
+    print(f'Figs. 40-42  ref 3347 N (test leg, 3600 N ceiling): estimate {r["estimate_at_2s"]:.0f} N at 2 s, '
           f'{r["final_estimate"]:.0f} N at 5 s, peak {r["peak_estimate"]:.0f} N '
           f'(thesis: exceeds, then returns); piston {1e3 * r["final_position"]:.1f} mm '
           f'(opposing force = reference at {1e3 * r["equilibrium_position"]:.1f} mm + spring); '

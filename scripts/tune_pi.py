@@ -43,10 +43,15 @@ THESIS_SMALL = [-190, 250, -120, 220, 25, 400, 100, 450]
 THESIS_LARGE = [-80, -570, 420, -540, 370, 25, 375, 550]
 
 
+def strongest(p: dict) -> float:
+    """The largest force the vertical actuator pushes [N]: its carrying area at the supply pressure."""
+    return p['hydraulics.area_a'][1] * p['hydraulics.supply_pressure']
+
+
 def tune_gain(p: dict, force: float, k: float = 0.01) -> tuple[float, float]:
     """Best I-gain at one table breakpoint: minimum Eq. 73 index over two steps onto ``force``."""
     d = max(0.3 * force, 500.0)
-    above = min(force + d, 0.5 * (force + p['hydraulics.area_a'][1] * p['hydraulics.supply_pressure']))
+    above = min(force + d, 0.5 * (force + strongest(p)))
     best = (np.inf, GAINS[0])
     for gain in GAINS:
         q = dict(p)
@@ -125,11 +130,10 @@ def main():
         q = P.test_leg(p) if name.startswith('test_leg') else p
         print(f'I-gain table of {actuator} vertical actuator (Eq. 73, k = 0.01):')
         tables[name] = []
-        strongest = q['hydraulics.area_a'][1] * q['hydraulics.supply_pressure']
         for force in p['leg_control.pi_table_force']:
-            if force > 0.9 * strongest:     # beyond what the actuator can push: keep the last gain
+            if force > 0.9 * strongest(q):     # beyond what the actuator can push: keep the last gain
                 tables[name].append(tables[name][-1])
-                print(f'  |F| = {force:8.0f} N   beyond the actuator ({strongest:.0f} N): I as the row above')
+                print(f'  |F| = {force:8.0f} N   beyond the actuator ({strongest(q):.0f} N): I as the row above')
                 continue
             gain, index = tune_gain(q, force)
             tables[name].append(gain)

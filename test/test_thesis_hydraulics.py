@@ -13,7 +13,7 @@ def test_fig40_42_force_settles_on_the_reference_where_the_load_balances_it():
     """On the test leg, whose 3 600 N ceiling is 250 N above the reference: the estimate runs up to
     the ceiling, the larger chamber cavitates (the thesis: 0.45 s), then the force returns to the
     reference where the load balances it (the thesis's within 2 s, ours by 5 s: docs/HYDRAULICS.md)."""
-    r = E.fig40_lift(P, duration=5.0)
+    r = E.fig40_lift(P)
     assert r['final_estimate'] == pytest.approx(3347.0, rel=0.02)
     assert r['peak_estimate'] > 3347.0 * 1.05            # "rapidly exceeds the reference, gradually returns"
     assert 0.1 < r['cavitation_time'] < 0.9              # the thesis's 0.45 s plateau, within a factor of two

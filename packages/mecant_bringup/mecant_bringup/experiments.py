@@ -74,7 +74,7 @@ def _record(rec):
     return {'servo_t': t, 'servo_ref': ref, 'servo_comp': comp, 'servo_est': est}
 
 
-def fig40_lift(p: dict, duration: float = 2.0, dt: float | None = None, p_gain: float = 5e-5,
+def fig40_lift(p: dict, duration: float = 5.0, dt: float | None = None, p_gain: float = 5e-5,
                i_gain: float = 4e-3) -> dict:
     """Figs. 40-42: a vertical actuator lifts the body with 600 N extra (ref 3 347 N).
 
@@ -85,7 +85,8 @@ def fig40_lift(p: dict, duration: float = 2.0, dt: float | None = None, p_gain: 
     the thesis's simulation), viscous friction 2 000 N/(m/s),
     no leakage; the carrying pressure starts too low (800 N short) with the
     larger chamber near tank pressure. On the test leg ("the case simulated resembled the case of
-    the test leg and the body it could have carried").
+    the test leg and the body it could have carried"). ``estimate_at_2s``: the estimate where the
+    thesis's figure ends; ``final_estimate`` at ``duration``.
     """
     weight, ref = 2747.0, 3347.0
     pp = dict(test_leg(p), **{'leg_control.pi_p_gain': p_gain,
@@ -98,6 +99,7 @@ def fig40_lift(p: dict, duration: float = 2.0, dt: float | None = None, p_gain: 
     out.update(_record(rec), reference=ref)
     # the reference is met where the opposing force equals it (5.1.2)
     out['final_estimate'] = float(np.mean(out['servo_est'][-5:]))
+    out['estimate_at_2s'] = float(np.mean(out['servo_est'][out['servo_t'] < 2.0][-5:]))
     out['final_position'] = float(out['x'][-1])
     out['equilibrium_position'] = 0.063 + (0.076 - 0.063) * (ref - weight) / weight
     out['peak_estimate'] = float(out['servo_est'].max())
@@ -161,8 +163,8 @@ def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float =
         mass, stiffness = support
         bench = _bench(p, Load(x0=0.1, mass=mass, force=lambda x, v: -stiffness * (x - 0.1) - 2.0e3 * v), 0.1, 0.0)
     duration = settle + cycles / freq
-    voltage = lambda t: before if t < settle else bias + amplitude * math.sin(2 * math.pi * freq * (t - settle))  # noqa: E731
-    out = bench.run(lambda t, n, pv: voltage(t), duration)
+    out = bench.run(lambda t, now, prev: before if t < settle else
+                    bias + amplitude * math.sin(2 * math.pi * freq * (t - settle)), duration)
     out['estimate'] = out['force']        # p_a A_a - p_b A_b (Eq. 72) at every model step
     tail = out['t'] >= duration - 2.0 / freq
     t = out['t'][tail] - settle
@@ -379,7 +381,7 @@ CONVERGENCE = {
     (lambda p, dt: unloaded_speed(p, VERTICAL, dt=dt)): {'unloaded speed at 5 V [mm/s]': lambda r: 1e3 * r},
     (lambda p, dt: fig44_open_loop(p, dt=dt)): {'Fig. 44 rise time [s]': lambda r: r['tau'],
                                                'Fig. 44 force after the step [N]': lambda r: r['step_to']},
-    (lambda p, dt: fig40_lift(p, duration=5.0, dt=dt)): {'Figs. 40-42 peak estimate [N]': lambda r: r['peak_estimate'],
+    (lambda p, dt: fig40_lift(p, dt=dt)): {'Figs. 40-42 peak estimate [N]': lambda r: r['peak_estimate'],
                                           'Figs. 40-42 estimate at 5 s [N]': lambda r: r['final_estimate']},
     (lambda p, dt: fig65_step(p, dt=dt)): {'Fig. 65 estimate reach [ms]': lambda r: 1e3 * r['estimate']['reach'],
                                           'Fig. 65 ankle reach [ms]': lambda r: 1e3 * r['truth']['reach'],
