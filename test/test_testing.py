@@ -44,7 +44,8 @@ def test_the_processes_variant_is_the_same_machine():
         expected = one.digest()
     with Machine('support_release', seed=2, processes=True) as many:
         many.advance(0.5)
-        assert many.digest() == expected
+        gave_up = [s.message for d in many.history('/diagnostics') for s in d.status if 'lockstep' in s.message]
+        assert many.digest() == expected, gave_up
         assert many.body_state is not None
 
 

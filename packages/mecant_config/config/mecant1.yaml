@@ -274,7 +274,8 @@
       command_delay: 0.0           # [s] body -> leg (LegCommand)
       command_jitter: 0.0          # [s]
       seed: 0                      # jitter seed; the runners set it to the run's seed
-      timeout: 1.0                 # [s] wall time the body waits for a leg state (legs 1.5x, simulator 2x)
+      timeout: 4.0                 # [s] wall time the body waits for a leg state (legs 1.5x, simulator 2x);
+                                   # longer than DDS's 3 s heartbeat, which resends a lost reliable message
     sim:
       # PyBullet simulator (mecant_sim.simulation); sensor noise from a seeded generator
       physics_period: 0.001        # [s] physics and hydraulics step (>= 1 kHz)
