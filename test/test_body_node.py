@@ -73,9 +73,13 @@ def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
     run(graph, feed, 0.15, skip=(3,), bad_id=6)       # leg 6's last good state goes stale
     got['cmd'].clear()
     cleared = graph.now
-    run(graph, feed, 0.2, skip=(3,), bad_id=6)
-    # commands computed before the clear may still be in the executor's queue under load: skip them
-    fresh = {i: c for i, c in got['cmd'].items() if c.header.stamp.sec + c.header.stamp.nanosec * 1e-9 > cleared}
+    # commands computed before the clear may still be in the executor's queue under load: skip them,
+    # and on a slow machine wait (in simulated time) until every leg has had a newer one
+    for _ in range(10):
+        run(graph, feed, 0.2, skip=(3,), bad_id=6)
+        fresh = {i: c for i, c in got['cmd'].items() if c.header.stamp.sec + c.header.stamp.nanosec * 1e-9 > cleared}
+        if len(fresh) == 6:
+            break
     assert fresh[3].mode == fresh[6].mode == LegCommand.MODE_IDLE        # out of the support: told to hold
     carrying = {i: c for i, c in fresh.items() if c.mode != LegCommand.MODE_IDLE}
     assert set(carrying) == {1, 2, 4, 5}
