@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Every run's metrics with every transport hop delayed alike: the delay table of docs/CLOSED_LOOP.md.
 
-    python scripts/delay_table.py [RUN ...] [--delays 0,0.01,0.02] [--seed N] [--jobs 2] [--set NAME=VALUE ...]
+    python scripts/delay_table.py [RUN ...] [--delays 0,0.01,0.02] [--seed N] [--jobs 2] [--offline]
+                                  [--set NAME=VALUE ...]
 
 Each run file (default: all) is played in one process (the deterministic
 lockstep: the same numbers as offline and with one process per node) with
 ``transport.{sensor,valve,state,command}_delay`` set to each delay, recorded
-to a bag under ``out/delays/``, and its metrics evaluated from the bag. Prints
+to a bag under ``out/delays/``, and its metrics evaluated from the bag
+(``--offline``: the no-ROS runner, the same computation, no bag). Prints
 one Markdown table: each metric's value at each delay, and whether it passes.
 Exit status 1 when any metric fails.
 """
@@ -27,11 +29,15 @@ HOPS = ('sensor', 'valve', 'state', 'command')
 
 def case(job: tuple) -> tuple[str, float, dict]:
     """One run at one delay (in a worker process): {metric: (value, limit, ok, text)}."""
-    name, delay, seed, overrides, out = job
-    from mecant_bringup.graph import record_run
+    name, delay, seed, overrides, out, offline = job
     run = load_run(name)
-    bag = pathlib.Path(out) / f'{run.name}_{int(round(delay * 1000))}ms_seed{seed}'
     o = {**overrides, **{f'transport.{h}_delay': delay for h in HOPS}}
+    if offline:
+        from mecant_bringup.offline import play
+        return name, delay, A.evaluate(play(run, run.duration, seed=seed, overrides=o, series=True)[1],
+                                       run.metrics, run.settle)
+    from mecant_bringup.graph import record_run
+    bag = pathlib.Path(out) / f'{run.name}_{int(round(delay * 1000))}ms_seed{seed}'
     shutil.rmtree(bag, ignore_errors=True)          # this case again: the new result replaces the old
     record_run(run, bag, seed=seed, overrides=o)
     return name, delay, A.evaluate(A.read_bag(bag), run.metrics, run.settle)
@@ -44,11 +50,12 @@ def main() -> int:
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--out', default='out/delays')
+    ap.add_argument('--offline', action='store_true', help='play offline (no ROS, no bags; the same numbers)')
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE')
     args = ap.parse_args()
     delays = [float(d) for d in args.delays.split(',')]
     names = args.runs or available_runs()
-    jobs = [(n, d, args.seed, P.parse_overrides(args.set), args.out) for n in names for d in delays]
+    jobs = [(n, d, args.seed, P.parse_overrides(args.set), args.out, args.offline) for n in names for d in delays]
     pathlib.Path(args.out).mkdir(parents=True, exist_ok=True)
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
         results = {(n, d): r for n, d, r in pool.imap_unordered(case, jobs)}

@@ -110,3 +110,14 @@ def test_figs_45_46_excitation_drives_the_blocked_test_leg_to_its_ceiling():
     assert fast['amplitude_estimate'] > 50.0
     assert fast['amplitude_true'] == pytest.approx(fast['amplitude_estimate'], rel=0.1)
     assert min(fast['lag_deg'], 360.0 - fast['lag_deg']) < 20.0
+
+
+def test_the_predictor_keeps_the_delayed_force_loop_from_ringing():
+    # 20 ms on each leg-side hop (sensors -> leg, leg -> valve): the PI alone limit-cycles;
+    # with the predictor the ankle settles as without delay (scripts/leg_delay_bench.py)
+    alone = E.delayed_step(P, 0.02, predictor=False)
+    predicted = E.delayed_step(P, 0.02, predictor=True)
+    undelayed = E.delayed_step(P, 0.0)
+    assert alone['peak_to_peak'] > 1000.0
+    assert predicted['peak_to_peak'] < 20.0 and predicted['step']['overshoot'] < 0.05
+    assert predicted['step']['reach'] < 2.5 * undelayed['step']['reach']

@@ -30,7 +30,7 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
            'FIG67_SEQUENCE', 'FIG70_SEQUENCE', 'FIG71_SEQUENCE', 'THESIS_TABLE3', 'fig53_square', 'seeded_sequence',
-           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine']
+           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine', 'delayed_step']
 
 VERTICAL = 1
 
@@ -220,6 +220,27 @@ def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_t
     ankle = np.interp(out['servo_t'], out['t'], out['true'])
     out['truth_sampled'] = step_metrics(out['servo_t'], ankle, ref_from, ref_to, t_step)
     return out
+
+
+def delayed_step(p: dict, delay: float, predictor: bool = True, ref_from: float = 3000.0, ref_to: float = 3200.0,
+                 stiffness: float | None = None, t_step: float = 1.0, duration: float = 2.5) -> dict:
+    """The vertical PI force loop of the standing machine (as :func:`fig65_step`) with ``delay`` [s] on
+    both leg-side hops (sensors -> leg, leg -> valve), with or without its dead-time predictor,
+    behind the leg spring or a softer ``stiffness`` [N/m, piston units] (a foot on soft soil).
+
+    Returns the step's metrics (the ankle force, within 5 %) and the ankle force's peak-to-peak
+    over the last second (a limit cycle shows there)."""
+    p = dict(p, **{'transport.sensor_delay': delay, 'transport.valve_delay': delay})
+    if not predictor:
+        p['leg_control.predictor_rate'] = [0.0, 0.0, 0.0]
+    if stiffness is not None:
+        p['hydraulics.leg_stiffness'] = [p['hydraulics.leg_stiffness'][0], stiffness, p['hydraulics.leg_stiffness'][2]]
+    x0 = 0.1 + ref_from / p['hydraulics.leg_stiffness'][1]
+    bench = _bench(p, Load(x0=0.1), x0, ref_from, sensor_delay=delay, valve_delay=delay)
+    out = bench.run(force_loop(p, lambda t: ref_from if t < t_step else ref_to, 'pi', False, x_ref=x0), duration)
+    tail = out['true'][out['t'] > duration - 1.0]
+    return {'step': step_metrics(out['t'], out['true'], ref_from, ref_to, t_step),
+            'peak_to_peak': float(tail.max() - tail.min())}
 
 
 # Figs. 67-68: a repeatable reference sequence (time [s], reference [N]) of

@@ -107,6 +107,8 @@ SCHEMA: dict[str, Spec] = {
     'leg_control.pi_table_gain': _l('I-gain table: gains [V/(N s)] (Fig. 52)', None, 0.0, 1e-1),
     'leg_control.pi_reschedule': _f('relative reference change that re-schedules the I-gain (5.3.2)', 0.0, 1.0),
     'leg_control.pi_integral_limit': _f('clamp of the integral term [V] (5.3.2)', 0.0, 5.0),
+    'leg_control.predictor_rate': _l('dead-time predictor: Eq. 70 force rate per volt, horizontal, vertical, '
+                                   'rotary [N/(V s), N m/(V s)]; 0 = off', 3, 0.0, 1e7),
     'leg_control.compliance_p': _f('compliance controller P [m/N] (5.3.1)', 0.0, 1e-3),
     'leg_control.compliance_i': _f('compliance controller I [m/N per cycle] (5.3.1)', 0.0, 1e-3),
     'leg_control.compliance_filter': _f('weight of the previous correction (5.3.1)', 0.0, 1.0),

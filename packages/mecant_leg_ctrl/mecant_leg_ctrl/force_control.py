@@ -12,9 +12,13 @@ converter; the caller clips and quantises. Pure numpy, no ROS.
 """
 from __future__ import annotations
 
+import math
+from collections import deque
+
 import numpy as np
 
 __all__ = ['estimate_force', 'interpolate_gain', 'performance_index', 'ForceController', 'LoadAdaptivePI',
+           'DeadTimePredictor', 'make_predictor',
            'ComplianceController', 'FuzzyController', 'HybridController', 'FrictionFeedforward',
            'make_controller', 'CONTROLLERS']
 
@@ -53,10 +57,45 @@ class ForceController:
         return np.zeros(self.n, bool)
 
 
-class LoadAdaptivePI(ForceController):
-    """Constant small P, I-gain scheduled from the force reference, integral clamped (5.3.2)."""
+class DeadTimePredictor:
+    """Smith predictor of the force the valves are already making (Eq. 70, F = K_fm/s U).
 
-    def __init__(self, p_gain, table_force, table_gain, integral_limit, reschedule=0.1, scale=1.0):
+    A servo instant sees the pressures of ``sensor_delay`` ago, and its voltage
+    reaches the valve ``valve_delay`` later: what the voltages of the last
+    ``sensor_delay + valve_delay`` add to the force is not in the estimate yet.
+    With the P part of the voltage (the integral holds the force where it is)
+    and the integrator's rate ``K_fm`` per axis [N/(V s)], :meth:`correction`
+    is that force; the controller closes its loop on estimate + correction, as
+    if there were no transport between it and the leg. Without delay it is 0.
+    """
+
+    def __init__(self, rate, sensor_delay: float, valve_delay: float, period: float):
+        self.rate = np.asarray(rate, float)
+        self.window, self.period = sensor_delay + valve_delay, period
+        self.history: deque[np.ndarray] = deque(maxlen=max(1, math.ceil(self.window / period - 1e-9)))
+
+    def reset(self) -> None:
+        self.history.clear()
+
+    def correction(self) -> np.ndarray:
+        """Force the last ``window`` of voltages adds beyond the estimate [N] (per axis)."""
+        total = np.zeros_like(self.rate)
+        for j, p_part in enumerate(reversed(self.history), start=1):   # issued j periods ago
+            overlap = min(self.window - (j - 1) * self.period, self.period)
+            total += self.rate * p_part * max(overlap, 0.0)
+        return total
+
+    def record(self, p_part) -> None:
+        """The P part of the voltage just sent."""
+        self.history.append(np.array(p_part, float))
+
+
+class LoadAdaptivePI(ForceController):
+    """Constant small P, I-gain scheduled from the force reference, integral clamped (5.3.2),
+    closed on the estimate plus the :class:`DeadTimePredictor`'s correction (if given)."""
+
+    def __init__(self, p_gain, table_force, table_gain, integral_limit, reschedule=0.1, scale=1.0,
+                 predictor: DeadTimePredictor | None = None):
         scale = np.asarray(scale, float)
         super().__init__(scale.size)
         self.scale, self.p_gain = scale, p_gain / scale
@@ -65,10 +104,13 @@ class LoadAdaptivePI(ForceController):
         self.integral = np.zeros(self.n)
         self.scheduled_ref = np.full(self.n, np.nan)
         self.i_gain = np.zeros(self.n)
+        self.predictor = predictor
 
     def reset(self, voltage=0.0, x=None):
         self.integral = np.clip(np.broadcast_to(voltage, (self.n,)).astype(float), -self.limit, self.limit)
         self.scheduled_ref[:] = np.nan
+        if self.predictor is not None:
+            self.predictor.reset()
 
     def _schedule(self, ref):
         """Re-interpolate where the reference moved by more than ``reschedule`` (5.3.2)."""
@@ -81,9 +123,14 @@ class LoadAdaptivePI(ForceController):
     def update(self, ref, est, x, x_ref, dt):
         ref = np.asarray(ref, float)
         self._schedule(ref)
+        if self.predictor is not None:
+            est = est + self.predictor.correction()
         error = ref - est
         self.integral = np.clip(self.integral + self.i_gain * error * dt, -self.limit, self.limit)
-        return self.p_gain * error + self.integral
+        p_part = self.p_gain * error
+        if self.predictor is not None:
+            self.predictor.record(p_part)
+        return p_part + self.integral
 
     @property
     def saturated(self):
@@ -242,7 +289,7 @@ def make_controller(kind: str, p: dict, axes=(0, 1, 2)) -> ForceController:
     kx = np.asarray(p[c + 'position_gain'], float)[list(axes)]
     if kind == 'pi':
         return LoadAdaptivePI(p[c + 'pi_p_gain'], p[c + 'pi_table_force'], p[c + 'pi_table_gain'],
-                              p[c + 'pi_integral_limit'], p[c + 'pi_reschedule'], scale)
+                              p[c + 'pi_integral_limit'], p[c + 'pi_reschedule'], scale, make_predictor(p, axes))
     if kind == 'compliance':
         return ComplianceController(p[c + 'compliance_p'], p[c + 'compliance_i'], p[c + 'compliance_filter'],
                                     kx, scale)
@@ -253,6 +300,18 @@ def make_controller(kind: str, p: dict, axes=(0, 1, 2)) -> ForceController:
     if kind == 'hybrid':
         return HybridController(p[c + 'hybrid_force_gain'], p[c + 'hybrid_position_gain'], scale)
     raise ValueError(f'leg_control.controller: unknown controller {kind!r} (one of {", ".join(CONTROLLERS)})')
+
+
+def make_predictor(p: dict, axes=(0, 1, 2)) -> DeadTimePredictor | None:
+    """The :class:`DeadTimePredictor` for the configured leg-side transport (``transport.sensor_delay``
+    and ``valve_delay``, each with half its jitter); None without delay or with
+    ``leg_control.predictor_rate`` zero."""
+    t = 'transport.'
+    delays = [p[t + k + '_delay'] + 0.5 * p[t + k + '_jitter'] for k in ('sensor', 'valve')]
+    rate = np.asarray(p['leg_control.predictor_rate'], float)[list(axes)]
+    if sum(delays) <= 0.0 or not np.any(rate):
+        return None
+    return DeadTimePredictor(rate, *delays, p['leg_control.servo_period'])
 
 
 def make_feedforward(p: dict, axes=(0, 1, 2)) -> FrictionFeedforward:

@@ -146,3 +146,29 @@ def test_every_controller_is_built_from_the_parameters(kind):
     c = F.make_controller(kind, P)
     u = c.update(np.array([0.0, 1000.0, 0.0]), np.zeros(3), np.full(3, 0.1), np.full(3, 0.1), 0.04)
     assert u.shape == (3,) and u[1] > 0
+
+
+def test_predictor_adds_what_the_voltages_in_transit_make():
+    pr = F.DeadTimePredictor([1e5], sensor_delay=0.02, valve_delay=0.04, period=0.04)   # 1.5 periods in transit
+    pr.record([0.1])
+    pr.record([0.2])
+    # the newest P part for a whole period, the one before for the half period left of the window
+    assert pr.correction()[0] == pytest.approx(1e5 * (0.2 * 0.04 + 0.1 * 0.02))
+    pr.record([0.3])
+    assert pr.correction()[0] == pytest.approx(1e5 * (0.3 * 0.04 + 0.2 * 0.02))   # the oldest has arrived
+    pr.reset()
+    assert pr.correction()[0] == 0.0
+
+
+def test_pi_closes_on_estimate_plus_prediction_and_none_without_delay():
+    assert F.make_predictor(P) is None                     # the machine's default transport: no delay
+    delayed = {**P, 'transport.sensor_delay': 0.02, 'transport.valve_delay': 0.02}
+    c = F.make_controller('pi', delayed, axes=(1,))
+    assert c.predictor.window == pytest.approx(0.04)
+    first = c.update([3000.0], [2000.0], [0], [0], 0.04)
+    p_part = P['leg_control.pi_p_gain'] * 1000.0
+    # the next cycle sees the same estimate, but the force the first voltage is making is counted
+    predicted = 2000.0 + P['leg_control.predictor_rate'][1] * p_part * 0.04
+    second = c.update([3000.0], [2000.0], [0], [0], 0.04)
+    assert second[0] - c.integral[0] == pytest.approx(P['leg_control.pi_p_gain'] * (3000.0 - predicted))
+    assert first[0] > second[0]

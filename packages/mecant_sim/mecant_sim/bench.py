@@ -14,6 +14,7 @@ Used by the thesis-reproduction scripts, the tuner and the tests. Pure numpy.
 """
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 from typing import Callable
 
@@ -70,10 +71,13 @@ class ActuatorBench:
 
     def __init__(self, params: ActuatorParams, load: Load, *, x0: float, force0: float = 0.0,
                  dt: float = 0.001, servo: float = 0.04, sample: float = 0.01,
-                 pressure_noise: float = 0.0, seed: int = 0, pb0: float | None = None):
+                 pressure_noise: float = 0.0, seed: int = 0, pb0: float | None = None,
+                 sensor_delay: float = 0.0, valve_delay: float = 0.0):
         if params.n != 1:
             raise ValueError('the bench drives exactly one actuator')
         self.params, self.load, self.dt, self.servo, self.sample = params, load, dt, servo, sample
+        # transport between the sensors and the controller, the controller and the valve [model steps]
+        self.sensor_lag, self.valve_lag = (int(round(d / dt)) for d in (sensor_delay, valve_delay))
         self.model = HydraulicModel(params)
         self.model.set_state([x0], force0, pb=pb0)
         self.noise = pressure_noise
@@ -98,6 +102,8 @@ class ActuatorBench:
     def run(self, controller: Callable[[float, Sample, Sample], float], duration: float) -> dict[str, np.ndarray]:
         """Simulate ``duration`` s; ``controller(t, now, ten_ms_ago) -> voltage``.
 
+        With ``sensor_delay`` the controller gets the samples of that long ago,
+        with ``valve_delay`` its voltage acts that much after its instant.
         Returns arrays at every model step: t, x, v, pa, pb, ps, u, force
         (hydraulic), true (through the leg spring), x_load.
         """
@@ -105,15 +111,22 @@ class ActuatorBench:
         per_servo = max(1, int(round(self.servo / self.dt)))
         per_sample = max(1, int(round(self.sample / self.dt)))
         out = {k: np.empty(steps) for k in ('t', 'x', 'v', 'pa', 'pb', 'ps', 'u', 'force', 'true', 'x_load')}
-        u, previous = 0.0, self._read(0.0)
-        latest = previous
+        u, first = 0.0, self._read(0.0)
+        samples = deque([(0, first)])                     # (model step, sample), oldest first
+        sent = deque()                                    # (model step it acts from, voltage)
         a = self.params
         for i in range(steps):
             t = i * self.dt
             if i % per_sample == 0:
-                previous, latest = latest, self._read(t)
+                samples.append((i, self._read(t)))
             if i % per_servo == 0:
-                u = float(quantize(controller(t, latest, previous), a.da_bits, a.voltage_limit))
+                seen = [s for k, s in samples if k <= i - self.sensor_lag] or [first]
+                voltage = controller(t, seen[-1], seen[-2] if len(seen) > 1 else seen[-1])
+                sent.append((i + self.valve_lag, float(quantize(voltage, a.da_bits, a.voltage_limit))))
+                while len(samples) > 2 and samples[2][0] <= i - self.sensor_lag:
+                    samples.popleft()
+            while sent and sent[0][0] <= i:
+                u = sent.popleft()[1]
             f_leg = float(self.model.step(self.dt, [u], self.x_load, self.v_load)[0])
             self._advance_load(f_leg)
             s = self.model.state
