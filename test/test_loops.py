@@ -52,8 +52,9 @@ def altitude_spread(overrides: dict, lifted=(), seconds=3.0) -> float:
 DELAYED = {f'transport.{hop}_delay': 0.02 for hop in ('sensor', 'valve', 'state', 'command')}
 
 
-@pytest.mark.parametrize('lifted, limit, delays', [((), 0.002, {}), ((3, 4), 0.005, {}), ((), 0.002, DELAYED)],
-                         ids=['six legs', 'four legs', 'six legs, 20 ms per hop'])
+@pytest.mark.parametrize('lifted, limit, delays', [((), 0.002, {}), ((3, 4), 0.005, {}), ((), 0.002, DELAYED),
+                                                  ((3, 4), 0.005, DELAYED)],
+                         ids=['six legs', 'four legs', 'six legs, 20 ms per hop', 'four legs, 20 ms per hop'])
 def test_standing_still_the_body_stays_within_its_band(lifted, limit, delays):
     # at 20 ms per hop the legs' force loops stand on their dead-time predictor (26 mm without it)
     assert altitude_spread(delays, lifted) <= limit
