@@ -112,7 +112,8 @@ class ActuatorBench:
         per_sample = max(1, int(round(self.sample / self.dt)))
         out = {k: np.empty(steps) for k in ('t', 'x', 'v', 'pa', 'pb', 'ps', 'u', 'force', 'true', 'x_load')}
         u, first = 0.0, self._read(0.0)
-        samples = deque([(0, first)])                     # (model step, sample), oldest first
+        # (model step, sample), oldest first: as many as the sensor lag spans, and two more
+        samples = deque([(0, first)], maxlen=self.sensor_lag // per_sample + 3)
         sent = deque()                                    # (model step it acts from, voltage)
         a = self.params
         for i in range(steps):
@@ -123,8 +124,6 @@ class ActuatorBench:
                 seen = [s for k, s in samples if k <= i - self.sensor_lag] or [first]
                 voltage = controller(t, seen[-1], seen[-2] if len(seen) > 1 else seen[-1])
                 sent.append((i + self.valve_lag, float(quantize(voltage, a.da_bits, a.voltage_limit))))
-                while len(samples) > 2 and samples[2][0] <= i - self.sensor_lag:
-                    samples.popleft()
             while sent and sent[0][0] <= i:
                 u = sent.popleft()[1]
             f_leg = float(self.model.step(self.dt, [u], self.x_load, self.v_load)[0])
