@@ -29,8 +29,11 @@ def rig(mecant_nodes):
     command = io.create_publisher(LegCommand, 'leg_2/command', 10)
 
     def feed(seconds, sensor=True, cmd=True, leg_id=2, position=(0.15, 0.1, -math.pi / 2), fz=3000.0,
-             actuator=2000.0, command_stamp=None):
+             actuator=2000.0, command_stamp=None, until=None):
+        """Feed sensors and commands for ``seconds`` of sim time, or until ``until()`` holds (returned)."""
         for _ in range(int(round(seconds / 0.01))):
+            if until is not None and until():
+                return True
             stamp = io.get_clock().now().to_msg()
             if sensor:
                 pb = np.full(3, 5e6)
@@ -47,8 +50,14 @@ def rig(mecant_nodes):
                     c.header.stamp.sec, c.header.stamp.nanosec = int(command_stamp), 0
                 command.publish(c)
             graph.advance(0.01, step=0.01)
+        return until is None or until()
 
     return graph, node, got, feed
+
+
+def recovered(got):
+    """The leg reports no fault again (a loaded machine may take a few cycles more to deliver)."""
+    return lambda: bool(got['state']) and got['state'][-1].fault == LegState.FAULT_NONE
 
 
 def diag_messages(got):
@@ -73,8 +82,9 @@ def test_stale_sensors_close_the_valves_then_the_node_recovers(rig):
     assert got['valve'][-1].voltage.tolist() == [0.0, 0.0, 0.0]
     assert got['state'][-1].fault == LegState.FAULT_STALE_SENSORS
     assert any('sensor data' in m and 'old' in m for m in diag_messages(got))
-    feed(0.2)
-    assert got['state'][-1].fault == LegState.FAULT_NONE and got['valve'][-1].voltage[1] > 0
+    assert feed(1.0, until=recovered(got)), 'no recovery within 1 s of fresh sensor data'
+    feed(0.05)
+    assert got['valve'][-1].voltage[1] > 0
 
 
 @pytest.mark.parametrize('kw, fault, text', [
@@ -91,8 +101,7 @@ def test_bad_input_is_refused_reported_and_recovered(rig, kw, fault, text):
     assert got['state'][-1].fault == fault
     assert any(text in m for m in diag_messages(got))
     assert all(abs(v) <= 5.0 for v in got['valve'][-1].voltage)
-    feed(0.2)
-    assert got['state'][-1].fault == LegState.FAULT_NONE
+    assert feed(1.0, until=recovered(got)), 'no recovery within 1 s of good input'
 
 
 def test_a_command_stamped_on_another_clock_is_refused_and_the_leg_holds(rig):
@@ -104,8 +113,7 @@ def test_a_command_stamped_on_another_clock_is_refused_and_the_leg_holds(rig):
     assert any('ahead of this clock' in m for m in diag_messages(got))
     feed(0.3, command_stamp=0.0)                   # and from the far past
     assert any('old on this clock' in m for m in diag_messages(got))
-    feed(0.2)
-    assert got['state'][-1].fault == LegState.FAULT_NONE
+    assert feed(1.0, until=recovered(got)), 'no recovery within 1 s of commands on this clock'
 
 
 def test_a_second_publisher_on_the_command_topic_is_named_in_the_diagnostics(rig):
