@@ -104,6 +104,9 @@ class BodyController:
         self.hips = np.asarray(p['machine.hip_positions']).reshape(6, 3)
         self.cg = np.asarray(p['machine.cg_offset'])
         self.operator_ref = R.OperatorReference(self.mass, p['machine.inertia'], p['body_control.accel_filter'])
+        self.velocity_feedback = R.VelocityFeedback(p['body_control.velocity_gain'],
+                                                    p['body_control.velocity_integral_gain'],
+                                                    p['body_control.velocity_integral_limit'])
         self.utility = R.UtilityForce(p['body_control.utility_fc'], p['body_control.utility_fmax'],
                                       p['body_control.utility_point'], p['body_control.utility_ramp'])
         self.mode = 'stand'
@@ -334,8 +337,13 @@ class BodyController:
         oper = self.operator_ref.update(self._velocity, self._rate, gyro, dt)
         oper[:3] += R.friction_force(self._velocity, self.p['body_control.k_fric'])
         if self.mode in ('motion', 'walk'):   # velocity feedback: force-controlled legs do not set the speed
-            oper[:2] += self.p['body_control.velocity_gain'] * (self._velocity[:2] - self.estimator.velocity)
+            # (its integral in walk mode only: motion mode's moves end at the feet's reach, too short for
+            # a steady speed, and the integral only carried the body further past it)
+            oper[:2] += self.velocity_feedback.update(self._velocity, self.estimator.velocity, dt,
+                                                      integrate=self.mode == 'walk')
             oper[5] += self.p['body_control.yaw_rate_gain'] * (self._rate[2] - gyro[2])
+        else:
+            self.velocity_feedback.reset()
         if self.mode == 'utility':
             oper = self.utility.update(op.utility[0], op.utility[1], op.deadman, roll, pitch, dt)
         cg_xy = self.cg[:2]

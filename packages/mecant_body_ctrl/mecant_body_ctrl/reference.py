@@ -15,7 +15,7 @@ import numpy as np
 
 from .errors import RejectedInput
 
-__all__ = ['gravity_wrench', 'OperatorReference', 'friction_force', 'path_to_body', 'UtilityForce',
+__all__ = ['gravity_wrench', 'OperatorReference', 'friction_force', 'VelocityFeedback', 'path_to_body', 'UtilityForce',
            'HybridMedianFilter', 'RuleParams', 'RuleController', 'IDLE', 'ACCELERATING', 'BRAKING',
            'gravity_direction']
 
@@ -37,6 +37,38 @@ def gravity_wrench(u_g, mass: float, g: float, p_cg) -> np.ndarray:
 def friction_force(v_ref, k_fric: float) -> np.ndarray:
     """General friction compensation F = k_fric v_d (Eq. 21)."""
     return k_fric * np.asarray(v_ref, float)
+
+
+class VelocityFeedback:
+    """Horizontal body velocity feedback of motion and walk modes: P plus a clamped integral.
+
+    Force-controlled legs do not set the speed: the body moves where the
+    wrench's horizontal force meets the losses in the legs' mechanisms and
+    the soil (4.1.4). Eq. 21 meets them with k_fric v_d, the P term with a
+    force per unit of velocity error, so with P alone the body runs behind
+    its reference by loss / gain. The integral of the error (a force growing
+    with the distance the body has fallen behind, clamped at ``limit`` [N])
+    carries what Eq. 21 does not; it is cleared when the reference is zero,
+    since a body at rest has no losses to carry.
+    """
+
+    def __init__(self, gain: float, integral_gain: float, limit: float):
+        self.gain, self.integral_gain, self.limit = float(gain), float(integral_gain), float(limit)
+        self.reset()
+
+    def reset(self) -> None:
+        self.integral = np.zeros(2)
+
+    def update(self, v_ref, v, dt: float, integrate: bool = True) -> np.ndarray:
+        """Force [N] (2,) along the body's x, y from the reference and measured velocities [m/s];
+        without ``integrate`` the proportional term alone."""
+        v_ref = np.asarray(v_ref, float)[:2]
+        error = v_ref - np.asarray(v, float)[:2]
+        if integrate and v_ref.any():
+            self.integral = np.clip(self.integral + self.integral_gain * error * dt, -self.limit, self.limit)
+        else:
+            self.integral[:] = 0.0
+        return self.gain * error + self.integral
 
 
 class OperatorReference:

@@ -28,6 +28,28 @@ def test_operator_reference_accelerates_then_settles():
     assert w[5] == pytest.approx(1028 * 0.2 / 0.033)               # Euler (Eq. 20)
 
 
+def test_velocity_feedback_integral_carries_a_constant_loss_that_p_alone_falls_behind_on():
+    p = params.load()
+    mass, dt, loss, v_ref = p['machine.mass'], p['body_control.period'], 80.0, np.array([0.1, 0.0, 0.0])
+
+    def final_speed(integral_gain):
+        fb, v = R.VelocityFeedback(p['body_control.velocity_gain'], integral_gain, 1000.0), 0.0
+        for _ in range(int(20.0 / dt)):        # a point body with a constant loss along x
+            v += dt * (fb.update(v_ref, [v, 0.0], dt)[0] - loss) / mass
+        return v, fb
+    v_p, _ = final_speed(0.0)
+    assert v_p == pytest.approx(0.1 - loss / p['body_control.velocity_gain'], rel=1e-3)
+    v_pi, fb = final_speed(p['body_control.velocity_integral_gain'])
+    assert v_pi == pytest.approx(0.1, abs=1e-4) and fb.integral[0] == pytest.approx(loss, rel=1e-2)
+    fb.update(np.zeros(3), [0.1, 0.0], dt)         # at rest there is nothing to carry
+    assert fb.integral.tolist() == [0.0, 0.0]
+    assert fb.update(v_ref, [0.05, 0.0], dt, integrate=False)[0] == pytest.approx(0.05 * fb.gain)
+    clamp = R.VelocityFeedback(0.0, 1e5, 300.0)
+    for _ in range(100):
+        out = clamp.update(v_ref, [0.0, 0.0], dt)
+    assert out.tolist() == [300.0, 0.0]
+
+
 def test_utility_force_path_frame_torque_and_deadman_ramp():
     u = R.UtilityForce(500.0, 4000.0, [1.3, 0, 0], ramp=0.2)
     w = u.update(1.0, 0.0, True, 0.0, 0.0, 0.033)
