@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Every run's metrics with every transport hop delayed alike: the delay table of docs/CLOSED_LOOP.md.
 
-    python scripts/delay_table.py [RUN ...] [--delays 0,0.01,0.02] [--seed N] [--jobs 2] [--offline]
-                                  [--set NAME=VALUE ...]
+    python scripts/delay_table.py [RUN ...] [--delays 0,0.01,0.02] [--hops sensor,valve,state,command]
+                                  [--seed N] [--jobs 2] [--offline] [--set NAME=VALUE ...]
 
 Each run file (default: all) is played in one process (the deterministic
 lockstep: the same numbers as offline and with one process per node) with
-``transport.{sensor,valve,state,command}_delay`` set to each delay, recorded
+``transport.{sensor,valve,state,command}_delay`` (or the ``--hops`` given) set to each delay, recorded
 to a bag under ``out/delays/``, and its metrics evaluated from the bag
 (``--offline``: the no-ROS runner, the same computation, no bag). Prints
 one Markdown table: each metric's value at each delay, and whether it passes.
@@ -23,15 +23,14 @@ import sys
 from mecant_bringup import analysis as A
 from mecant_bringup.runs import available_runs, load_run
 from mecant_config import params as P
-
-HOPS = ('sensor', 'valve', 'state', 'command')
+from mecant_config.timing import HOPS, delays as hop_delays
 
 
 def case(job: tuple) -> tuple[str, float, dict]:
     """One run at one delay (in a worker process): {metric: (value, limit, ok, text)}."""
-    name, delay, seed, overrides, out, offline = job
+    name, delay, hops, seed, overrides, out, offline = job
     run = load_run(name)
-    o = {**overrides, **{f'transport.{h}_delay': delay for h in HOPS}}
+    o = {**overrides, **hop_delays(delay, hops)}
     if offline:
         from mecant_bringup.offline import play
         return name, delay, A.evaluate(play(run, run.duration, seed=seed, overrides=o, series=True)[1],
@@ -47,6 +46,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('runs', nargs='*')
     ap.add_argument('--delays', default='0,0.01,0.02', help='per-hop delays [s], comma-separated')
+    ap.add_argument('--hops', default=','.join(HOPS), help='the hops delayed, comma-separated')
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--jobs', type=int, default=2)
     ap.add_argument('--out', default='out/delays')
@@ -54,8 +54,11 @@ def main() -> int:
     ap.add_argument('--set', action='append', default=[], metavar='NAME=VALUE')
     args = ap.parse_args()
     delays = [float(d) for d in args.delays.split(',')]
+    hops = args.hops.split(',')
+    if set(hops) - set(HOPS):
+        ap.error(f'unknown hop in --hops {args.hops}: the hops are {", ".join(HOPS)}')
     names = args.runs or available_runs()
-    jobs = [(n, d, args.seed, P.parse_overrides(args.set), args.out, args.offline) for n in names for d in delays]
+    jobs = [(n, d, hops, args.seed, P.parse_overrides(args.set), args.out, args.offline) for n in names for d in delays]
     pathlib.Path(args.out).mkdir(parents=True, exist_ok=True)
     with multiprocessing.get_context('spawn').Pool(args.jobs) as pool:
         results = {(n, d): r for n, d, r in pool.imap_unordered(case, jobs)}

@@ -29,6 +29,7 @@ import numpy as np
 from mecant_body_ctrl.posture import RATE_FILTER
 from mecant_bringup import loops as L
 from mecant_config import params as P
+from mecant_config.timing import delays as hop_delays
 
 GOAL_PM, GOAL_GM, SLACK = 45.0, 6.0, 1.0
 
@@ -90,8 +91,7 @@ def main() -> int:
     plants: dict[str, list] = {a: [] for a in axes}
     failed = 0
     for delay, lifted in itertools.product(delays, supports):
-        p = P.load(overrides={**overrides, **{f'transport.{h}_delay': delay for h in ('sensor', 'valve', 'state',
-                                                                                       'command')}})
+        p = P.load(overrides={**overrides, **hop_delays(delay)})
         for axis in axes:
             key = (args.scenario, delay, lifted, axis, tuple(sorted((k, repr(v)) for k, v in overrides.items())))
             if key not in cache:

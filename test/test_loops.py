@@ -8,6 +8,7 @@ import pytest
 from mecant_bringup import loops as L
 from mecant_bringup.offline import OfflineMachine
 from mecant_config import params as P
+from mecant_config.timing import delays
 
 
 def test_margins_of_an_integrator_with_a_delay():
@@ -49,7 +50,7 @@ def altitude_spread(overrides: dict, lifted=(), seconds=3.0) -> float:
     return float(np.ptp(z))
 
 
-DELAYED = {f'transport.{hop}_delay': 0.02 for hop in ('sensor', 'valve', 'state', 'command')}
+DELAYED = delays(0.02)
 
 
 @pytest.mark.parametrize('lifted, limit, delays', [((), 0.002, {}), ((3, 4), 0.005, {}), ((), 0.002, DELAYED),

@@ -19,10 +19,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ['NS', 'HOPS', 'to_ns', 'to_s', 'stamp_ns', 'arrival_stamp', 'Grid', 'Transport', 'Inbox', 'Patience', 'grids']
+__all__ = ['NS', 'HOPS', 'delays', 'to_ns', 'to_s', 'stamp_ns', 'arrival_stamp', 'Grid', 'Transport', 'Inbox', 'Patience',
+           'grids']
 
 NS = 1_000_000_000
 HOPS = ('sensor', 'valve', 'state', 'command')   # sim -> legs and body, leg -> valves, leg -> body, body -> leg
+
+
+def delays(delay: float, hops=HOPS) -> dict[str, float]:
+    """Parameter overrides delaying each of ``hops`` by ``delay`` [s]."""
+    return {f'transport.{h}_delay': delay for h in hops}
 _MASK = (1 << 64) - 1
 
 
