@@ -226,7 +226,7 @@
                                   # unstable with the graph's message delays (28 deg of pitch)
       thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
       velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
-      velocity_integral_gain: 4000.0  # [N/m] ... plus the integral of its error: the losses Eq. 21 does not meet (4.1.4).
+      velocity_integral_gain: 4000.0  # [N/m] ... plus the integral of its error, walk mode: the losses Eq. 21 does not meet (4.1.4).
                                   # est.: with the 1 223 kg body and the P gain, damping ratio 1.4
       velocity_integral_limit: 1000.0  # [N] clamp of that integral's force
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.

@@ -203,7 +203,7 @@ SCHEMA: dict[str, Spec] = {
     'body_control.decomposed_admittance': _f('decomposed (6.2): horizontal places yield to the internal thrusts [m/(N s)]',
                                              0.0, 1e-2),
     'body_control.velocity_gain': _f('body velocity feedback in motion/walk modes [N/(m/s)]', 0.0, 1e6),
-    'body_control.velocity_integral_gain': _f('integral of the body velocity error in motion/walk modes [N/m]',
+    'body_control.velocity_integral_gain': _f('integral of the body velocity error in walk mode [N/m]',
                                               0.0, 1e6),
     'body_control.velocity_integral_limit': _f('clamp of the velocity integral\'s force [N]', 0.0, 1e5),
     'body_control.yaw_rate_gain': _f('yaw rate feedback in motion/walk modes [N m/(rad/s)]', 0.0, 1e6),

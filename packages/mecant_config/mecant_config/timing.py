@@ -24,12 +24,12 @@ __all__ = ['NS', 'HOPS', 'delays', 'to_ns', 'to_s', 'stamp_ns', 'arrival_stamp',
 
 NS = 1_000_000_000
 HOPS = ('sensor', 'valve', 'state', 'command')   # sim -> legs and body, leg -> valves, leg -> body, body -> leg
+_MASK = (1 << 64) - 1
 
 
 def delays(delay: float, hops=HOPS) -> dict[str, float]:
     """Parameter overrides delaying each of ``hops`` by ``delay`` [s]."""
     return {f'transport.{h}_delay': delay for h in hops}
-_MASK = (1 << 64) - 1
 
 
 def to_ns(seconds: float) -> int:
