@@ -303,7 +303,7 @@ class BodyController:
         support = self.support.select(t, legs)
         msgs: list[str] = []
         f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
-        self.estimator.odometry({i: legs[i].foot for i in support}, dt)   # for the velocity feedback
+        self.estimator.odometry({i: legs[i].foot for i in support}, dt, gyro)   # for the velocity feedback
         self.places.update(legs, support, dt, roll=f_roll, pitch=f_pitch, leg_mode=self.leg_mode,
                            force_held=self.support.force_held(),
                            body_motion=(self._velocity, float(self._rate[2])) if self.mode in ('motion', 'walk') else None)

@@ -55,10 +55,16 @@ class Estimator:
             z = z + np.array([sunk[i] for i in support])
         return float(-z.mean())
 
-    def odometry(self, feet: dict[int, np.ndarray], dt: float) -> None:
-        """The body moves against its ground-fixed supporting ``feet`` (leg -> body-frame position)."""
+    def odometry(self, feet: dict[int, np.ndarray], dt: float, gyro=(0.0, 0.0, 0.0)) -> None:
+        """The body moves against its ground-fixed supporting ``feet`` (leg -> body-frame position).
+
+        A foot fixed on the ground moves in the body frame at -v - w x p (rigid body, body rates
+        ``gyro``), so v = -dp/dt - w x p: without the rotation term a body pitching at w_y
+        would read w_y times its height as speed."""
         both = [i for i in feet if i in self._feet_before]
         if both:
-            step = np.mean([feet[i][:2] - self._feet_before[i] for i in both], axis=0)
-            self.velocity += 0.3 * (-step / dt - self.velocity)
-        self._feet_before = {i: f[:2].copy() for i, f in feet.items()}
+            w = np.asarray(gyro, float)
+            v = np.mean([-(feet[i] - self._feet_before[i]) / dt - np.cross(w, 0.5 * (feet[i] + self._feet_before[i]))
+                         for i in both], axis=0)
+            self.velocity += 0.3 * (v[:2] - self.velocity)
+        self._feet_before = {i: np.asarray(f, float).copy() for i, f in feet.items()}

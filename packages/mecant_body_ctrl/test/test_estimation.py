@@ -49,3 +49,16 @@ def test_odometry_reads_the_body_speed_from_feet_that_stay_put():
     for k in range(60):
         est.odometry({i: FEET[i - 1] - np.r_[v * k * DT, 0.0] for i in range(1, 7)}, DT)
     assert est.velocity == pytest.approx(v, rel=1e-6)
+
+
+def test_odometry_does_not_read_a_pitching_body_as_speed():
+    w = 0.1                                               # [rad/s] the body pitches over feet that stay put
+
+    def speed(with_gyro):
+        est = Estimator(P)
+        for k in range(60):
+            seen = R.path_to_body(0.0, w * k * DT)          # the feet, seen from the body pitched by w t
+            est.odometry({i: seen @ FEET[i - 1] for i in range(1, 7)}, DT, (0.0, w, 0.0) if with_gyro else (0.0,) * 3)
+        return est.velocity
+    assert abs(speed(False)[0]) == pytest.approx(w * 0.61, rel=0.05)    # w times the height, without the rates
+    assert np.abs(speed(True)).max() < 1e-3
