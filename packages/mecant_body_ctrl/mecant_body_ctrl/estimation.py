@@ -10,7 +10,7 @@
   frame, each foot's noticed sinkage added (:mod:`mecant_body_ctrl.sinkage`):
   over the surface where the feet landed, not over feet sunk since.
 * Speed over the ground: odometry from the supporting feet, which stay where
-  they are while the body moves over them.
+  they are while the body moves and turns over them.
 """
 from __future__ import annotations
 
