@@ -63,8 +63,7 @@ class Estimator:
         would read w_y times its height as speed."""
         both = [i for i in feet if i in self._feet_before]
         if both:
-            w = np.asarray(gyro, float)
-            v = np.mean([-(feet[i] - self._feet_before[i]) / dt - np.cross(w, 0.5 * (feet[i] + self._feet_before[i]))
-                         for i in both], axis=0)
+            now, before = (np.array([f[i] for i in both]) for f in (feet, self._feet_before))
+            v = np.mean(-(now - before) / dt - np.cross(np.asarray(gyro, float), 0.5 * (now + before)), axis=0)
             self.velocity += 0.3 * (v[:2] - self.velocity)
         self._feet_before = {i: np.asarray(f, float).copy() for i, f in feet.items()}
