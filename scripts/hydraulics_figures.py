@@ -82,6 +82,8 @@ def calibration(p, out):
 
 
 def fig45(p):
+    """Figs. 45-46 at the thesis's voltages (on three pedestals), then centred inside the valve's swing
+    with and without the stick-slip friction: the friction is what puts the ankle behind."""
     rows = {}
     for support in (None, (200.0, 2.3e5), (3000.0, 2.3e5)):
         for freq in (0.5, 2.0):
@@ -90,19 +92,32 @@ def fig45(p):
             if support is None:
                 rows[freq] = r
             where = 'rigid pedestal' if support is None else f'pedestal {support[0]:.0f} kg on {support[1]:.1e} N/m'
-            lag = (f'ankle behind the estimate {min(r["lag_deg"], 360 - r["lag_deg"]):.0f} deg (thesis ~90)'
+            lag = (f'ankle behind the estimate {r["lag_deg"]:.0f} deg (thesis ~90)'
                    if r['amplitude_estimate'] > 5.0 else 'no swing to compare (thesis: ankle ~90 deg behind)')
             print(f'Figs. 45-46  {freq} Hz, 400 +- 200 mV, {where}: estimate {lo:.0f} .. {hi:.0f} N (amplitude '
                   f'{r["amplitude_estimate"]:.0f} N), ankle amplitude {r["amplitude_true"]:.0f} N, {lag}')
+    start = 2000.0
+    print(f'Figs. 45-46  centred on the voltage that supports {start:.0f} N (rigid pedestal), estimate / ankle '
+          'amplitude [N] and the ankle behind the estimate [deg], with the stick-slip friction | without:')
+    for freq in (0.5, 2.0):
+        for amplitude in (0.05, 0.1, 0.2):
+            r, free = (E.fig45_sine(p, freq, bias=None, amplitude=amplitude, start_force=start, cycles=6,
+                                    friction=friction) for friction in (True, False))
+            rows[freq, amplitude] = r
+            print(f'             {freq} Hz +- {1e3 * amplitude:.0f} mV: {r["amplitude_estimate"]:5.0f} / '
+                  f'{r["amplitude_true"]:4.0f} N, {r["lag_deg"]:4.0f} deg | {free["amplitude_estimate"]:5.0f} / '
+                  f'{free["amplitude_true"]:4.0f} N, {free["lag_deg"]:4.0f} deg')
     return rows
 
 
 def fig65(p, out):
     r = E.fig65_step(p)
     e, t = r['estimate'], r['truth']
+    free = E.fig65_step(E.without_stick_slip(p))['truth']
     print(f'Fig. 65      1000 -> 6000 N: estimate within 5 % after {1e3 * e["reach"]:.0f} ms (thesis 100), '
-          f'true (ankle) after {1e3 * t["reach"]:.0f} ms (thesis 160); overshoot estimate {100 * e["overshoot"]:.1f} %, '
-          f'true {100 * t["overshoot"]:.1f} %')
+          f'true (ankle) after {1e3 * t["reach"]:.0f} ms (thesis 160; {1e3 * r["truth_sampled"]["reach"]:.0f} ms '
+          f'sampled as the estimate, {1e3 * free["reach"]:.0f} ms without the stick-slip); '
+          f'overshoot estimate {100 * e["overshoot"]:.1f} %, true {100 * t["overshoot"]:.1f} %')
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.step(r['servo_t'] - 1.0, r['servo_est'], where='post', label='estimate (leg computer, 40 ms)')
     ax.plot(r['t'] - 1.0, r['true'], label='true (ankle)')
@@ -206,6 +221,8 @@ def validation(cal, f40, f45, f65, air, f67):
         ('  the same at 5 s [N]', 3347.0, f40['final_estimate'], 'held out'),
         ('Fig. 42 (test leg): cavitation plateau [s]', 0.45, f40['cavitation_time'], 'held out'),
         ('Figs. 45-46 (test leg): ankle behind the estimate, 2 Hz [deg]', 90.0, f45[2.0]['lag_deg'], 'held out'),
+        ('  the same, +- 200 mV inside the swing, 0.5 Hz [deg]', 90.0, f45[0.5, 0.2]['lag_deg'], 'held out'),
+        ('  the same, +- 200 mV inside the swing, 2 Hz [deg]', 90.0, f45[2.0, 0.2]['lag_deg'], 'held out'),
         ('Fig. 65: ankle reach, sampled as the estimate [ms]', 160.0, 1e3 * f65['truth_sampled']['reach'],
          'held out'),
         ('Figs. 60-61 (test leg): top speed in the air [mm/s]', 300.0, 1e3 * air['max_speed'], 'held out'),

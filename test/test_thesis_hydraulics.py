@@ -100,16 +100,25 @@ def test_friction_feedforward_cuts_the_error_on_average_over_seeded_sequences():
 
 
 def test_figs_45_46_excitation_drives_the_blocked_test_leg_to_its_ceiling():
-    """Why Figs. 45-46's phase is not reproduced (docs/HYDRAULICS.md): at 0.5 Hz the 400 +- 200 mV lies
-    beyond the valve's 150 mV swing, so the blocked test leg's estimate sits at its ceiling
-    (supply x carrying area); at 2 Hz it swings, the ankle in phase with it (the thesis: 90 deg behind)."""
+    """Why Figs. 45-46 cannot be compared at the thesis's voltages (docs/HYDRAULICS.md): at 0.5 Hz the
+    400 +- 200 mV lies beyond the valve's 150 mV swing, so the blocked test leg's estimate sits at its
+    ceiling (supply x carrying area)."""
     ceiling = TEST_LEG['hydraulics.supply_pressure'] * TEST_LEG['hydraulics.area_a'][1]
     slow = E.fig45_sine(P, 0.5)
     assert min(slow['estimate_range']) > 0.99 * ceiling
-    fast = E.fig45_sine(P, 2.0)
-    assert fast['amplitude_estimate'] > 50.0
-    assert fast['amplitude_true'] == pytest.approx(fast['amplitude_estimate'], rel=0.1)
-    assert min(fast['lag_deg'], 360.0 - fast['lag_deg']) < 20.0
+
+
+def test_figs_45_46_the_stick_slip_puts_the_ankle_behind_the_estimate():
+    """Inside the valve's swing (0.5 Hz, +- 50 mV about the voltage that supports 2 000 N) the
+    250 N stiction holds the ankle while the estimate swings +- ~220 N: the ankle swings less and
+    lags far behind (the thesis: ~90 deg). Without the stick-slip the ankle follows the estimate."""
+    kw = dict(bias=None, amplitude=0.05, start_force=2000.0, cycles=6)
+    held = E.fig45_sine(P, 0.5, **kw)
+    free = E.fig45_sine(P, 0.5, friction=False, **kw)
+    assert held['amplitude_true'] < 0.5 * held['amplitude_estimate']
+    assert held['lag_deg'] > 45.0
+    assert free['amplitude_true'] == pytest.approx(free['amplitude_estimate'], rel=0.05)
+    assert abs(free['lag_deg']) < 5.0
 
 
 def test_the_predictor_keeps_the_delayed_force_loop_from_ringing():

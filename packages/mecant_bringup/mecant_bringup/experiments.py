@@ -30,7 +30,7 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
            'FIG67_SEQUENCE', 'FIG70_SEQUENCE', 'FIG71_SEQUENCE', 'THESIS_TABLE3', 'fig53_square', 'seeded_sequence',
-           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine', 'delayed_step']
+           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine', 'delayed_step', 'without_stick_slip']
 
 VERTICAL = 1
 
@@ -135,28 +135,40 @@ def fig44_open_loop(p: dict, start_force: float = 1000.0, step: float = 0.03, du
     return out
 
 
+def without_stick_slip(p: dict) -> dict:
+    """The parameters with no stiction and no Coulomb friction (the viscous friction kept)."""
+    return dict(p, **{'hydraulics.stiction_friction': [0.0] * 3, 'hydraulics.coulomb_friction': [0.0] * 3})
+
+
 def _phasor(t, y, freq):
-    """Amplitude and phase [rad] of ``y``'s component at ``freq`` (least squares on a sine and cosine)."""
+    """Amplitude and phase [rad] of ``y``'s component at ``freq`` (least squares on a sine, a cosine,
+    a constant and a ramp: the force still creeps with Fig. 44's 4 s rise)."""
     w = 2 * math.pi * freq
-    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
-    (s, c, _), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    basis = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t), t])
+    (s, c, _, _), *_ = np.linalg.lstsq(basis, y, rcond=None)
     return float(math.hypot(s, c)), float(math.atan2(c, s))
 
 
-def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float = 0.2, cycles: int = 4,
-               start_force: float = 1000.0, support: tuple[float, float] | None = None) -> dict:
+def fig45_sine(p: dict, freq: float = 0.5, bias: float | None = 0.4, amplitude: float = 0.2, cycles: int = 4,
+               start_force: float = 1000.0, support: tuple[float, float] | None = None,
+               friction: bool = True) -> dict:
     """Figs. 45-46: the open valve driven by "a sinusoidal voltage with a 400 mV bias and a 200 mV
     amplitude" at ``freq`` (0.5 and 2.0 Hz) after supporting contact; the thesis saw the measured
     (ankle) force about 90 degrees behind the estimate. On the test leg, locked to its pedestal:
     rigid, or with ``support`` = (mass [kg], stiffness [N/m], both in piston units) a pedestal
     that yields (Fig. 60: "partly lifted by the leg, because it was not attached to the floor").
 
+    ``bias=None`` centres the sine on the voltage at which the foot supports ``start_force``
+    (:func:`blocked_voltage`), inside the valve's swing; ``friction=False`` removes the
+    stick-slip (stiction and Coulomb friction), to show what the lag is made of.
+
     Returns the amplitudes of the estimate and of the ankle force at ``freq`` over the last two
     cycles, the ankle's phase lag behind the estimate [deg] and the estimate's range.
     """
-    p = test_leg(p)
-    settle = 5.0
+    p = test_leg(p) if friction else without_stick_slip(test_leg(p))
+    settle = 15.0
     before = blocked_voltage(p, start_force)
+    bias = before if bias is None else bias
     if support is None:
         bench = _bench(p, Load(x0=0.1), 0.1, start_force)
     else:
@@ -170,7 +182,8 @@ def fig45_sine(p: dict, freq: float = 0.5, bias: float = 0.4, amplitude: float =
     t = out['t'][tail] - settle
     (amp_est, ph_est), (amp_true, ph_true) = (_phasor(t, out[k][tail], freq) for k in ('estimate', 'true'))
     out['amplitude_estimate'], out['amplitude_true'] = amp_est, amp_true
-    out['lag_deg'] = float(np.degrees((ph_est - ph_true) % (2 * math.pi)))
+    lag = float(np.degrees((ph_est - ph_true) % (2 * math.pi)))
+    out['lag_deg'] = lag if lag <= 180.0 else lag - 360.0
     out['estimate_range'] = (float(out['estimate'][tail].min()), float(out['estimate'][tail].max()))
     return out
 
