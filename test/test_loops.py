@@ -34,16 +34,16 @@ def test_the_loop_as_it_runs_is_its_stiffness_and_damping_on_the_identified_plan
     assert np.all(np.abs(r.p_y) > 0) and np.all(np.diff(np.abs(r.p_y)) < 0)      # falls with frequency
 
 
-def altitude_spread(overrides: dict, lifted=(), seconds=3.0) -> float:
-    """Peak-to-peak [m] of the truth altitude of the standing machine over ``seconds``, starting
-    1 s after the support last changed."""
-    m = OfflineMachine(P.load(overrides=overrides), 'flat')
+def altitude_spread(overrides: dict, lifted=(), seconds=3.0, scenario='flat', lift_at=1.0, after=2.0) -> float:
+    """Peak-to-peak [m] of the truth altitude of the standing machine over ``seconds``, ``after`` [s]
+    after the legs ``lifted`` were asked up at ``lift_at`` [s]."""
+    m = OfflineMachine(P.load(overrides=overrides), scenario)
     z = []
     try:
-        m.run(1.0)
+        m.run(lift_at)
         if lifted:
             m.body.lift_legs(list(lifted))
-        m.run(2.0)
+        m.run(after)
         m.run(seconds, lambda t: z.append(m.sim.truth().altitude))
     finally:
         m.close()
@@ -59,6 +59,13 @@ DELAYED = delays(0.02)
 def test_standing_still_the_body_stays_within_its_band(lifted, limit, delays):
     # at 20 ms per hop the legs' force loops stand on their dead-time predictor (26 mm without it)
     assert altitude_spread(delays, lifted) <= limit
+
+
+def test_four_legs_on_a_fork_stand_still_one_second_after_the_support_changed():
+    """support_release's stance: legs 3 and 6 asked up at 0.3 s, before the machine has settled
+    (they leave the support at about 0.6 s), leg 2 on the fork. A brake half the acceleration,
+    160 ms late, rang the body at 1.7 Hz by 19 mm here (docs/CLOSED_LOOP.md)."""
+    assert altitude_spread({}, (3, 6), seconds=2.0, scenario='forklift', lift_at=0.3, after=1.3) <= 0.005
 
 
 @pytest.mark.parametrize('axis', ['altitude', 'pitch'])

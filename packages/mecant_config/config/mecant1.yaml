@@ -195,9 +195,14 @@
       # +-40 mm and +-2.5 deg on our machine (docs/CLOSED_LOOP.md), so their
       # forces are a third of Fig. 9-10's. est., tuned with scripts/run_scenario.py --set.
       # Altitude in m / N.
-      rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 500.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
-      rules_altitude_5: [0.015, 1050.0, 740.0, 160.0, 0.75, 0.04, 0.02, 530.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
-      rules_altitude_4: [0.015, 1120.0, 780.0, 170.0, 0.75, 0.04, 0.02, 560.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      # The altitude sets: forces in proportion to the supporting legs (4.1.3: with four legs "the
+      # reduced sum of the total friction"), the brake a quarter of the acceleration ("braking
+      # forces need to be much smaller than accelerating forces"): with half the acceleration the
+      # brake, 160 ms late, rang the body at 1.7 Hz (19 mm on support_release's four legs; the
+      # six-leg altitude loop's GM 5.3 dB, now 14.7 dB: docs/CLOSED_LOOP.md, Margins).
+      rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 250.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_5: [0.015, 833.0, 583.0, 125.0, 0.75, 0.04, 0.02, 208.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
+      rules_altitude_4: [0.015, 667.0, 467.0, 100.0, 0.75, 0.04, 0.02, 167.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       # Attitude in rad / N m: dead zone 0.5 deg; Fig. 19 slope and limit.
       rules_attitude_6: [0.0087, 1500.0, 1500.0, 0.0, 0.75, 0.015, 0.02, 500.0, 3.0, 2.0, 0.15, 2.0, 50000.0, 3.0]
       rules_attitude_5: [0.0087, 1575.0, 1575.0, 0.0, 0.75, 0.015, 0.02, 530.0, 3.0, 2.0, 0.15, 2.0, 52500.0, 3.0]
