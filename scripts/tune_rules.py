@@ -30,14 +30,17 @@ RANGES = dict(att_acc=(2500, 9000), att_slope=(5e4, 4e5), att_bd=(0.01, 0.06), a
 
 
 def with_candidate(p: dict, x: dict) -> dict:
-    """The parameters with candidate ``x`` applied to every support size (5 and 4 legs 5 / 12 % stronger)."""
+    """The parameters with candidate ``x`` applied to every support size: the attitude sets for 5 and 4
+    legs 5 / 12 % stronger, the altitude sets' forces in proportion to the supporting legs (as in
+    ``mecant1.yaml``)."""
     q = dict(p)
     for n, f in ((6, 1.0), (5, 1.05), (4, 1.12)):
         att, alt = list(p[f'body_control.rules_attitude_{n}']), list(p[f'body_control.rules_altitude_{n}'])
         att[1] = att[2] = x['att_acc'] * f
         att[5], att[7], att[12] = x['att_bd'], x['att_bf'] * f, x['att_slope'] * f
-        alt[1], alt[2] = x['alt_acc'] * f, 0.67 * x['alt_acc'] * f
-        alt[5], alt[7], alt[12] = x['alt_bd'], x['alt_bf'] * f, x['alt_slope'] * f
+        legs = n / 6
+        alt[1], alt[2] = x['alt_acc'] * legs, 0.7 * x['alt_acc'] * legs
+        alt[5], alt[7], alt[12] = x['alt_bd'], x['alt_bf'] * legs, x['alt_slope'] * legs
         q[f'body_control.rules_attitude_{n}'], q[f'body_control.rules_altitude_{n}'] = att, alt
     q['body_control.attitude_damping'], q['body_control.altitude_damping'] = [x['att_d'], x['att_d']], x['alt_d']
     return q

@@ -113,7 +113,7 @@
       friction_feedforward: false  # per-actuator friction feedforward (5.4), off on the machine as on the thesis's ("friction
                                    # compensation for the body instead of all axes gave more stable control results",
                                    # 5.4; body_control.k_fric, Eq. 21): with Table 3 on every leg the altitude loop keeps
-                                   # PM 29 deg / GM 3 dB (without: 56 deg / 14 dB, scripts/identify_loops.py). The bench turns it on
+                                   # PM 37 deg / GM 6.3 dB (without: 60 deg / 14.7 dB, scripts/identify_loops.py). The bench turns it on
       ff_duration: 0.36            # [s] duration of the static compensation (5.4.1)
       # Table 3 (vertical actuator of the test leg): classes of the new |reference|,
       # a change limit, and compensation [N] for (decrease, increase) of |F|,
@@ -192,14 +192,13 @@
       # below (every body cycle) do the fine work: with the 160 ms rule period,
       # the 40 ms leg servo and the ~80 ms force response, rules strong enough
       # to act alone (Fig. 9-10: +3000 N lift, -4200 N brake) limit-cycle at
-      # +-40 mm and +-2.5 deg on our machine (docs/CLOSED_LOOP.md), so their
-      # forces are a third of Fig. 9-10's. est., tuned with scripts/run_scenario.py --set.
-      # Altitude in m / N.
-      # The altitude sets: forces in proportion to the supporting legs (4.1.3: with four legs "the
+      # +-40 mm and +-2.5 deg on our machine (docs/CLOSED_LOOP.md), so the six-leg
+      # sets' forces are a third of Fig. 9-10's. est., tuned with scripts/run_scenario.py --set.
+      # Altitude in m / N: forces in proportion to the supporting legs (4.1.3: with four legs "the
       # reduced sum of the total friction"), the brake a quarter of the acceleration ("braking
-      # forces need to be much smaller than accelerating forces"): with half the acceleration the
-      # brake, 160 ms late, rang the body at 1.7 Hz (19 mm on support_release's four legs; the
-      # six-leg altitude loop's GM 5.3 dB, now 14.7 dB: docs/CLOSED_LOOP.md, Margins).
+      # forces need to be much smaller than accelerating forces"; at half of it the brake, 160 ms
+      # late, rang support_release's four legs at 1.7 Hz by 19 mm and cost the six-leg altitude
+      # loop 9 dB of gain margin: docs/CLOSED_LOOP.md, Margins).
       rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 250.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_5: [0.015, 833.0, 583.0, 125.0, 0.75, 0.04, 0.02, 208.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_4: [0.015, 667.0, 467.0, 100.0, 0.75, 0.04, 0.02, 167.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
