@@ -26,9 +26,10 @@ def test_margins_of_an_integrator_with_a_delay():
 
 def test_the_loop_as_it_runs_is_its_stiffness_and_damping_on_the_identified_plant():
     """Standing on six legs the rules stay in their dead zone: the loop gain measured from the
-    feedback equals K P_y + D P_rate computed from the plant's responses."""
+    feedback equals K P_y + D P_rate computed from the plant's responses. (Half the identification's
+    pitch excitation: its full 800 N m takes the pitch out of the rules' 0.5 deg dead zone at 0.8 Hz.)"""
     p = P.load()
-    r = L.identify(p, 'pitch', freqs=(0.8, 2.0, 4.0))
+    r = L.identify(p, 'pitch', freqs=(0.8, 2.0, 4.0), amplitude=0.5 * L.AMPLITUDE['pitch'])
     k, d = p['body_control.attitude_stiffness'][1], p['body_control.attitude_damping'][1]
     assert np.allclose(L.linear_loop(r, k, d), r.loop, rtol=0.02)
     assert np.all(np.abs(r.p_y) > 0) and np.all(np.diff(np.abs(r.p_y)) < 0)      # falls with frequency

@@ -212,9 +212,10 @@
       # docs/CLOSED_LOOP.md "Margins"); the legs' force loops already damp the body, and more damping
       # on the lagged rate estimates cost margin (altitude 15 000 / roll 7 500: 5 dB, 1 dB on four legs).
       altitude_damping: 3000.0    # [N/(m/s)] rate damping of the altitude (its filtered finite difference)
-      attitude_damping: [1000.0, 6500.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro
+      attitude_damping: [1000.0, 2500.0]  # [N m/(rad/s)] roll, pitch rate damping from the gyro
       altitude_stiffness: 50000.0 # [N/m] altitude error stiffness
-      attitude_stiffness: [200000.0, 90000.0]  # [N m/rad] roll, pitch error stiffness
+      attitude_stiffness: [200000.0, 49000.0]  # [N m/rad] roll, pitch error stiffness (pitch: --design over
+                                  # six and four legs at 0 and 20 ms per hop)
       sinkage_limit: 0.3          # [m] the force schemes hold the altitude over the surface where the feet landed,
                                   # not over the feet sunk since (body_ctrl sinkage.py); at most this per foot.
                                   # 0 = over the feet (4.1.3): on walk_soft the body went down with them
