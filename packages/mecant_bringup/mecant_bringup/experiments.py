@@ -22,6 +22,7 @@ from typing import Callable
 import numpy as np
 
 from mecant_config.params import test_leg
+from mecant_config.timing import delays
 from mecant_leg_ctrl.force_control import estimate_force, make_controller, make_feedforward, performance_index
 
 from mecant_sim.bench import ActuatorBench, Load, ground_load, lifted_body_load
@@ -243,7 +244,7 @@ def delayed_step(p: dict, delay: float, predictor: bool = True, ref_from: float 
 
     Returns the step's metrics (the ankle force, within 5 %) and the ankle force's peak-to-peak
     over the last second (a limit cycle shows there)."""
-    p = dict(p, **{'transport.sensor_delay': delay, 'transport.valve_delay': delay})
+    p = dict(p, **delays(delay, ('sensor', 'valve')))
     if not predictor:
         p['leg_control.predictor_rate'] = [0.0, 0.0, 0.0]
     if stiffness is not None:

@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from mecant_config import params
+from mecant_config.timing import delays
 from mecant_leg_ctrl import force_control as F
 
 P = params.load()
@@ -162,7 +163,7 @@ def test_predictor_adds_what_the_voltages_in_transit_make():
 
 def test_pi_closes_on_estimate_plus_prediction_and_none_without_delay():
     assert F.make_predictor(P) is None                     # the machine's default transport: no delay
-    delayed = {**P, 'transport.sensor_delay': 0.02, 'transport.valve_delay': 0.02}
+    delayed = {**P, **delays(0.02, ('sensor', 'valve'))}
     c = F.make_controller('pi', delayed, axes=(1,))
     assert c.predictor.window == pytest.approx(0.04)
     first = c.update([3000.0], [2000.0], [0], [0], 0.04)
