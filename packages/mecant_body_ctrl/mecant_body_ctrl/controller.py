@@ -407,11 +407,19 @@ class BodyController:
                           positions=self._places(), reference=np.r_[self._velocity, self._rate])
 
     def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
-        """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time.
+        """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time, for
+        the vertical components; the horizontal ones blend with ``w ** support_thrust_exponent``.
 
         ``F_rest`` is the distribution without the ramping legs; both give
-        the same wrench, so their blend does too. When the legs that stay
-        cannot carry the wrench alone, the leg stays (:meth:`_stay`).
+        the same wrench, so their blend does too (with feet at one height:
+        else the horizontal forces' roll and pitch moments differ by their
+        height differences times ``w - w**k`` of the horizontal change). With
+        k = 2 a leg leaving the support sheds its thrust before its weight
+        and a landing leg takes its weight before its thrust: its
+        tangential/normal ratio goes as ``w``, so the ratio of the foot
+        behind a delayed force loop stays away from the slip limit where
+        the normal force is smallest. When the legs that stay cannot carry
+        the wrench alone, the leg stays (:meth:`_stay`).
         """
         moving = [k for k, i in enumerate(support) if i in self.support.lifted or i in self.support.loading]
         if not moving:
@@ -427,6 +435,9 @@ class BodyController:
         w = float(np.mean([self.support.weight(t, support[k]) for k in moving]))
         blended = w * forces
         blended[stay] += (1.0 - w) * rest
+        wh = w ** self.p['body_control.support_thrust_exponent']
+        blended[:, :2] = wh * forces[:, :2]
+        blended[stay, :2] += (1.0 - wh) * rest[:, :2]
         return blended
 
     def _stay(self, t: float, leg: int) -> None:

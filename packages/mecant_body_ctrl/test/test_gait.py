@@ -124,6 +124,33 @@ def test_a_lifted_leg_is_unloaded_over_the_ramp_and_the_forces_keep_the_weight()
     assert set(out.swing) == {3, 6}
 
 
+def test_a_leg_being_unloaded_sheds_its_thrust_before_its_weight():
+    """A utility push (1 kN forward) while legs 3 and 6 are unloaded: their horizontal order goes as
+    w**2, their vertical as w (4.4's ramp), so their tangential/normal ratio falls with w; the
+    six components still sum to the wrench (feet at one height)."""
+    c = BodyController(P)
+    c.set_mode('utility')
+    ramp, t = P['body_control.support_ramp_time'], 0.0
+    push = Operator(utility=(0.25, 0.0), deadman=True)
+    for _ in range(30):                                          # the push built up on six legs
+        t += 0.033
+        out = c.step(t, legs_at(CENTRES, t), 0.0, 0.0, np.zeros(3), push)
+    c.lift_legs([3, 6], {i: CENTRES[i - 1] for i in range(1, 7)})
+    ratios = []
+    while t < 30 * 0.033 + ramp - 0.033:
+        t += 0.033
+        out = c.step(t, legs_at(CENTRES, t), 0.0, 0.0, np.zeros(3), push)
+        f = out.forces[3]
+        ratios.append((c.support.weight(t, 3), math.hypot(f[0], f[1]) / f[2]))
+        feet = np.array([CENTRES[i - 1] for i in out.forces])
+        forces = np.array(list(out.forces.values()))
+        np.testing.assert_allclose(np.r_[forces.sum(0), np.cross(feet, forces).sum(0)], out.wrench, atol=1e-6 * 1e4)
+    assert out.wrench[0] > 500.0
+    (w0, r0), (w1, r1) = ratios[0], ratios[-1]
+    assert w1 < 0.3 and r0 > 0.05
+    assert r1 == pytest.approx(r0 * w1 / w0, rel=0.25)           # ratio ~ w: the thrust went first
+
+
 @pytest.mark.parametrize('carried', [0.0, 900.0])
 def test_a_landed_leg_is_loaded_from_the_force_it_already_carries(carried):
     """4.4's loading ramp starts where the touch-down left the foot: a foot whose normal force

@@ -221,6 +221,10 @@
                                   # 0 = over the feet (4.1.3): on walk_soft the body went down with them
       sinkage_deadband: 0.03       # [m] ... less this: on walk_flat the estimate read up to 0.017 (attitude lag, load noise)
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
+      support_thrust_exponent: 2.0  # [-] ... its horizontal force as w**this of the ramp's share w (controller._ramp):
+                                  # thrust before weight. 1 -> 2 took walk_flat's max F_t/F_n at 10 ms per hop
+                                  # 0.49/0.49/0.48 -> 0.40/0.45/0.34 (seeds 0-2), the delay table's failing cells
+                                  # 10 -> 6 (docs/CLOSED_LOOP.md)
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,

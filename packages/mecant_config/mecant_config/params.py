@@ -193,6 +193,8 @@ SCHEMA: dict[str, Spec] = {
                                      '0 = altitude over the feet as they are (4.1.3)', 0.0, 0.5),
     'body_control.sinkage_deadband': _f('sinkage estimate not counted: what it reads on rigid ground [m]', 0.0, 0.2),
     'body_control.support_ramp_time': _f('unloading ramp of a leg leaving the support [s] (4.4)', 0.0, 5.0),
+    'body_control.support_thrust_exponent': _f('a ramping leg carries w**this of its distributed horizontal force '
+                                               '(w: its share of the vertical); 1 = in proportion', 1.0, 4.0),
     'body_control.lift_height': _f('height a lifted leg is raised above where it left the ground [m]', 0.0, 0.5),
     'body_control.attitude_fusion_time': _f('gyro/inclinometer fusion time constant [s]; 0 = inclinometer only',
                                             0.0, 60.0),
