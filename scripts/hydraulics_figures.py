@@ -19,6 +19,7 @@ import argparse
 import pathlib
 
 import matplotlib
+import numpy as np
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
@@ -118,6 +119,7 @@ def fig65(p, out):
           f'true (ankle) after {1e3 * t["reach"]:.0f} ms (thesis 160; {1e3 * r["truth_sampled"]["reach"]:.0f} ms '
           f'sampled as the estimate, {1e3 * free["reach"]:.0f} ms without the stick-slip); '
           f'overshoot estimate {100 * e["overshoot"]:.1f} %, true {100 * t["overshoot"]:.1f} %')
+    fig65_candidates(p)
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.step(r['servo_t'] - 1.0, r['servo_est'], where='post', label='estimate (leg computer, 40 ms)')
     ax.plot(r['t'] - 1.0, r['true'], label='true (ankle)')
@@ -133,6 +135,26 @@ def fig65(p, out):
     fig.savefig(out / 'fig65_step.png', dpi=110)
     plt.close(fig)
     return r
+
+
+def fig65_candidates(p):
+    """Physics that could put the ankle behind the estimate, each measured on Fig. 65's step."""
+    vertical = lambda name, value: {name: [p[name][0], value, p[name][2]]}     # noqa: E731
+    bar = 60.0 * p['leg.k_v'] ** 2 / 3.0          # the leg's mass as a uniform bar pivoted at the hip
+    seal = (p['hydraulics.supply_pressure'] / P.test_leg(p)['hydraulics.supply_pressure']
+            * (p['hydraulics.area_b'][1] / P.test_leg(p)['hydraulics.area_b'][1]) ** 0.5)
+    cases = [(f'the leg\'s mass reduced to the piston ({bar:.0f} kg)', dict(p, **vertical('hydraulics.piston_mass', bar)),
+              None),
+             (f'seal friction x {seal:.1f} (pressure x diameter of the test leg\'s)',
+              dict(p, **vertical('hydraulics.stiction_friction', seal * p['hydraulics.stiction_friction'][1]),
+                   **vertical('hydraulics.coulomb_friction', seal * p['hydraulics.coulomb_friction'][1])), None),
+             ('the body giving under leg 3, the others locked', p, E.body_give(p))]
+    for name, q, support in cases:
+        r = E.fig65_step(q, support=support)
+        reach = lambda k: '  never' if not np.isfinite(r[k]['reach']) else f'{1e3 * r[k]["reach"]:4.0f} ms'  # noqa: E731
+        print(f'             {name}: estimate {reach("estimate")}, ankle {reach("truth")} '
+              f'({reach("truth_sampled")} sampled alike); overshoot {100 * r["estimate"]["overshoot"]:.0f} / '
+              f'{100 * r["truth"]["overshoot"]:.0f} %')
 
 
 def in_air(p, out):

@@ -33,6 +33,20 @@ def test_fig65_step_reaches_the_reference_as_fast_as_the_thesis():
     assert r['truth']['overshoot'] < r['estimate']['overshoot']
 
 
+def test_fig65_a_body_that_gives_under_the_leg_slows_the_estimate_not_the_ankle():
+    """One candidate for the thesis's ankle lag, measured: the body on the five other legs, locked,
+    is a mass on a spring softer than the leg's (a few Hz); behind it the estimate comes later
+    than on rigid support, and later than the ankle, not earlier (docs/HYDRAULICS.md)."""
+    mass, stiffness = E.body_give(P)
+    kv2 = P['leg.k_v'] ** 2
+    assert 0.05 * P['machine.mass'] < mass / kv2 < P['machine.mass']    # a share of the body at one foot
+    assert stiffness < P['hydraulics.leg_stiffness'][1]
+    assert 2.0 < np.sqrt(stiffness / mass) / (2 * np.pi) < 10.0
+    rigid, give = E.fig65_step(P), E.fig65_step(P, support=(mass, stiffness))
+    assert give['estimate']['reach'] > rigid['estimate']['reach'] + 0.1
+    assert give['truth']['reach'] < give['estimate']['reach']
+
+
 def test_fig67_68_friction_feedforward_cuts_the_mean_error_by_a_fifth():
     off, on = E.fig67_sequence(P, False), E.fig67_sequence(P, True)
     assert on['mae'] <= 0.8 * off['mae']

@@ -31,7 +31,8 @@ from mecant_sim.hydraulics import ActuatorParams, chamber_rates
 __all__ = ['force_loop', 'fig40_lift', 'fig44_open_loop', 'fig65_step', 'fig67_sequence', 'leg_in_air',
            'step_metrics', 'compare_controllers', 'unloaded_speed', 'blocked_port_swing', 'convergence',
            'FIG67_SEQUENCE', 'FIG70_SEQUENCE', 'FIG71_SEQUENCE', 'THESIS_TABLE3', 'fig53_square', 'seeded_sequence',
-           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine', 'delayed_step', 'without_stick_slip']
+           'feedforward_over_sequences', 'blocked_voltage', 'fig45_sine', 'delayed_step', 'without_stick_slip',
+           'body_give']
 
 VERTICAL = 1
 
@@ -214,17 +215,21 @@ def step_metrics(t, value, ref_from, ref_to, t_step, band=0.05) -> dict:
 
 def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_to: float = 6000.0,
                t_step: float = 1.0, duration: float = 2.5, feedforward: bool | None = None,
-               pressure_noise: float = 0.0, seed: int = 0, dt: float | None = None) -> dict:
+               pressure_noise: float = 0.0, seed: int = 0, dt: float | None = None,
+               support: tuple[float, float] | None = None) -> dict:
     """Fig. 65: a vertical actuator of the standing machine stepped 1 000 -> 6 000 N.
 
     The foot is on the ground under the heavy body: a fixed support behind the
-    leg spring. Returns settle times (within 5 %) of the estimate and of the
-    true (ankle) force, and the overshoot.
+    leg spring, or with ``support`` = (mass [kg], stiffness [N/m], piston units)
+    a body that gives under the leg (:func:`body_give`). Returns settle times
+    (within 5 %) of the estimate and of the true (ankle) force, and the overshoot.
     """
     ff = p['leg_control.friction_feedforward'] if feedforward is None else feedforward
     rec = []
     x0 = 0.1 + ref_from / p['hydraulics.leg_stiffness'][1]
-    bench = _bench(p, Load(x0=0.1), x0, ref_from, pressure_noise=pressure_noise, seed=seed, dt=dt)
+    load = Load(x0=0.1) if support is None else Load(
+        x0=0.1, mass=support[0], force=lambda x, v: -support[1] * (x - 0.1) - ref_from)
+    bench = _bench(p, load, x0, ref_from, pressure_noise=pressure_noise, seed=seed, dt=dt)
     ref = lambda t: ref_from if t < t_step else ref_to  # noqa: E731
     out = bench.run(force_loop(p, ref, kind, ff, x_ref=x0, record=rec), duration)   # x_ref: nominal position
     out.update(_record(rec))
@@ -234,6 +239,27 @@ def fig65_step(p: dict, kind: str | None = None, ref_from: float = 1000.0, ref_t
     ankle = np.interp(out['servo_t'], out['t'], out['true'])
     out['truth_sampled'] = step_metrics(out['servo_t'], ankle, ref_from, ref_to, t_step)
     return out
+
+
+def body_give(p: dict, leg: int = 3) -> tuple[float, float]:
+    """The standing body under one foot with the other five legs locked (valves closed, as the
+    inactive legs of Figs. 62-63): (mass [kg], stiffness [N/m]) in the vertical piston's units.
+
+    Each locked leg is its cylinder's oil (both chambers, with the hose compliance) in series with
+    the leg spring, reduced to its foot by the vertical magnification ``k_v``; the rigid body
+    (mass, roll and pitch inertia) on those five springs, seen at ``leg``'s foot, is scaled back."""
+    a = ActuatorParams.from_params(p, axes=(VERTICAL,))
+    area_a, area_b = _areas(a)
+    chamber = p['hydraulics.hose_volume'] / p['hydraulics.bulk_modulus'] + p['hydraulics.hose_compliance'][VERTICAL]
+    oil = (area_a ** 2 + area_b ** 2) / chamber
+    piston = 1.0 / (1.0 / oil + 1.0 / p['hydraulics.leg_stiffness'][VERTICAL])
+    kv2 = p['leg.k_v'] ** 2
+    feet = np.asarray(p['machine.nominal_feet'], float).reshape(6, 3)
+    row = lambda f: np.array([1.0, f[1], -f[0]])     # noqa: E731  z, roll, pitch of a vertical foot force
+    stiff = sum(piston / kv2 * np.outer(row(f), row(f)) for i, f in enumerate(feet, start=1) if i != leg)
+    inertia = np.diag([p['machine.mass'], *p['machine.inertia'][:2]])
+    j = row(feet[leg - 1])
+    return kv2 / float(j @ np.linalg.solve(inertia, j)), kv2 / float(j @ np.linalg.solve(stiff, j))
 
 
 def delayed_step(p: dict, delay: float, predictor: bool = True, ref_from: float = 3000.0, ref_to: float = 3200.0,
