@@ -25,14 +25,19 @@ from mecant_bringup.offline import OfflineMachine
 from mecant_bringup.runs import load_run
 from mecant_config import params as P
 
-RANGES = dict(att_acc=(2500, 9000), att_slope=(5e4, 4e5), att_bd=(0.01, 0.06), att_bf=(800, 5000), att_d=(0, 2e4),
-              alt_acc=(1500, 5000), alt_bd=(0.015, 0.08), alt_bf=(800, 4000), alt_slope=(0, 1.5e5), alt_d=(0, 2.5e4))
+SPREAD = (0.5, 2.0)                  # candidates from half to twice today's value ...
+ZERO_RANGES = dict(alt_slope=(0.0, 1.5e5), att_slope=(0.0, 4e5), alt_d=(0.0, 2.5e4), att_d=(0.0, 2e4))  # ... or, at 0, these
+
+
+def candidate(x0: dict, rng) -> dict:
+    """A random candidate around today's parameters ``x0`` (:func:`current`)."""
+    return {k: float(rng.uniform(*ZERO_RANGES[k]) if v == 0 else v * rng.uniform(*SPREAD)) for k, v in x0.items()}
 
 
 def with_candidate(p: dict, x: dict) -> dict:
     """The parameters with candidate ``x`` applied to every support size: the attitude sets for 5 and 4
     legs 5 / 12 % stronger, the altitude sets' forces in proportion to the supporting legs (as in
-    ``mecant1.yaml``)."""
+    ``mecant1.yaml``); ``att_d`` is the roll damping, the pitch damping keeps today's ratio to it."""
     q = dict(p)
     for n, f in ((6, 1.0), (5, 1.05), (4, 1.12)):
         att, alt = list(p[f'body_control.rules_attitude_{n}']), list(p[f'body_control.rules_altitude_{n}'])
@@ -42,7 +47,9 @@ def with_candidate(p: dict, x: dict) -> dict:
         alt[1], alt[2] = x['alt_acc'] * legs, 0.7 * x['alt_acc'] * legs
         alt[5], alt[7], alt[12] = x['alt_bd'], x['alt_bf'] * legs, x['alt_slope'] * legs
         q[f'body_control.rules_attitude_{n}'], q[f'body_control.rules_altitude_{n}'] = att, alt
-    q['body_control.attitude_damping'], q['body_control.altitude_damping'] = [x['att_d'], x['att_d']], x['alt_d']
+    roll, pitch = p['body_control.attitude_damping']
+    q['body_control.attitude_damping'] = [x['att_d'], x['att_d'] * pitch / roll if roll else x['att_d']]
+    q['body_control.altitude_damping'] = x['alt_d']
     return q
 
 
@@ -94,7 +101,7 @@ def main():
     rng = np.random.default_rng(args.seed)
     best = math.inf
     for i in range(args.trials):
-        x = current(p) if i == 0 else {k: float(rng.uniform(*v)) for k, v in RANGES.items()}
+        x = current(p) if i == 0 else candidate(current(p), rng)
         q = with_candidate(p, x)
         results = {}
         for run in runs:
