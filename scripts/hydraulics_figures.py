@@ -140,7 +140,7 @@ def fig65(p, out):
 def fig65_candidates(p):
     """Physics that could put the ankle behind the estimate, each measured on Fig. 65's step."""
     vertical = lambda name, value: {name: [p[name][0], value, p[name][2]]}     # noqa: E731
-    bar = 60.0 * p['leg.k_v'] ** 2 / 3.0          # the leg's mass as a uniform bar pivoted at the hip
+    bar = p['leg.mass'] * p['leg.k_v'] ** 2 / 3.0     # the leg's mass as a uniform bar pivoted at the hip
     seal = (p['hydraulics.supply_pressure'] / P.test_leg(p)['hydraulics.supply_pressure']
             * (p['hydraulics.area_b'][1] / P.test_leg(p)['hydraulics.area_b'][1]) ** 0.5)
     cases = [(f'the leg\'s mass reduced to the piston ({bar:.0f} kg)', dict(p, **vertical('hydraulics.piston_mass', bar)),

@@ -144,7 +144,7 @@ def test_a_leg_being_unloaded_sheds_its_thrust_before_its_weight():
         ratios.append((c.support.weight(t, 3), math.hypot(f[0], f[1]) / f[2]))
         feet = np.array([CENTRES[i - 1] for i in out.forces])
         forces = np.array(list(out.forces.values()))
-        np.testing.assert_allclose(np.r_[forces.sum(0), np.cross(feet, forces).sum(0)], out.wrench, atol=1e-6 * 1e4)
+        np.testing.assert_allclose(np.r_[forces.sum(0), np.cross(feet, forces).sum(0)], out.wrench, atol=1e-2)
     assert out.wrench[0] > 500.0
     (w0, r0), (w1, r1) = ratios[0], ratios[-1]
     assert w1 < 0.3 and r0 > 0.05

@@ -241,6 +241,7 @@ def starved_computer(run: str = 'support_release', duration: float = 3.0, out=No
     Returns the wall time, whether the simulator said it ran slower than wanted, and whether
     the truth digest equals the unloaded one-process run's."""
     import pathlib
+    import shutil
     import tempfile
 
     from . import analysis as A
@@ -249,6 +250,7 @@ def starved_computer(run: str = 'support_release', duration: float = 3.0, out=No
     from .runs import load_run
     r = load_run(run)
     bag = pathlib.Path(out or tempfile.mkdtemp(prefix='mecant-starved-')) / 'bag'
+    shutil.rmtree(bag, ignore_errors=True)          # a bag of an earlier run: this run's replaces it
     hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(2)]
     try:
         wall, _, digest = record_processes(r, bag, duration, real_time_factor=1.0)
