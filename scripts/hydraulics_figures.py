@@ -141,8 +141,9 @@ def fig65_candidates(p):
     """Physics that could put the ankle behind the estimate, each measured on Fig. 65's step."""
     vertical = lambda name, value: {name: [p[name][0], value, p[name][2]]}     # noqa: E731
     bar = p['leg.mass'] * p['leg.k_v'] ** 2 / 3.0     # the leg's mass as a uniform bar pivoted at the hip
-    seal = (p['hydraulics.supply_pressure'] / P.test_leg(p)['hydraulics.supply_pressure']
-            * (p['hydraulics.area_b'][1] / P.test_leg(p)['hydraulics.area_b'][1]) ** 0.5)
+    tl = P.test_leg(p)
+    seal = (p['hydraulics.supply_pressure'] / tl['hydraulics.supply_pressure']
+            * (p['hydraulics.area_b'][1] / tl['hydraulics.area_b'][1]) ** 0.5)
     cases = [(f'the leg\'s mass reduced to the piston ({bar:.0f} kg)', dict(p, **vertical('hydraulics.piston_mass', bar)),
               None),
              (f'seal friction x {seal:.1f} (pressure x diameter of the test leg\'s)',

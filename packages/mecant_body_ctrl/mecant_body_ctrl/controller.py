@@ -433,11 +433,10 @@ class BodyController:
                     self._stay(t, support[k])
             return forces
         w = float(np.mean([self.support.weight(t, support[k]) for k in moving]))
-        blended = w * forces
-        blended[stay] += (1.0 - w) * rest
         wh = w ** self.p['body_control.support_thrust_exponent']
-        blended[:, :2] = wh * forces[:, :2]
-        blended[stay, :2] += (1.0 - wh) * rest[:, :2]
+        weight = np.array([wh, wh, w])                   # per component: x, y (thrust), z
+        blended = weight * forces
+        blended[stay] += (1.0 - weight) * rest
         return blended
 
     def _stay(self, t: float, leg: int) -> None:

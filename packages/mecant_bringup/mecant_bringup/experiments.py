@@ -250,9 +250,8 @@ def body_give(p: dict, leg: int = 3) -> tuple[float, float]:
     (mass, roll and pitch inertia) on those five springs, seen at ``leg``'s foot, is scaled back."""
     a = ActuatorParams.from_params(p, axes=(VERTICAL,))
     area_a, area_b = _areas(a)
-    chamber = p['hydraulics.hose_volume'] / p['hydraulics.bulk_modulus'] + p['hydraulics.hose_compliance'][VERTICAL]
-    oil = (area_a ** 2 + area_b ** 2) / chamber
-    piston = 1.0 / (1.0 / oil + 1.0 / p['hydraulics.leg_stiffness'][VERTICAL])
+    oil = (area_a ** 2 + area_b ** 2) / (a.hose_volume / a.bulk + a.hose_c[0])
+    piston = 1.0 / (1.0 / oil + 1.0 / a.k_leg[0])
     kv2 = p['leg.k_v'] ** 2
     feet = np.asarray(p['machine.nominal_feet'], float).reshape(6, 3)
     row = lambda f: np.array([1.0, f[1], -f[0]])     # noqa: E731  z, roll, pitch of a vertical foot force
