@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Identify the posture loops of the standing machine and print their gain and phase margins.
+"""Identify the posture and velocity loops of the standing machine and print their gain and phase margins.
 
-    python scripts/identify_loops.py [--delays 0,0.02] [--lifted none,3+4] [--axes altitude,roll,pitch] [--scenario flat]
+    python scripts/identify_loops.py [--delays 0,0.02] [--lifted none,3+4] [--axes altitude,roll,pitch,velocity]
+                                     [--scenario flat]
                                      [--set NAME=VALUE ...] [--design] [--cache out/loops/plants.pkl]
 
 For each transport delay (every hop alike) and support (six legs, or legs
@@ -14,6 +15,10 @@ damping of each axis on the identified plants: the largest loop gain at the
 lowest frequency whose margins are at least 45 deg and 6 dB (plus 1 dB for
 the identification) in every configuration, and prints them with their
 predicted margins. The goal: >= 45 deg and >= 6 dB at 0 and 20 ms.
+
+The velocity loop (motion mode at a standstill, the x force excited) runs
+with its P term alone; its "stiffness and damping" are walk mode's integral
+gain and the P gain.
 """
 from __future__ import annotations
 
@@ -35,6 +40,9 @@ GOAL_PM, GOAL_GM, SLACK = 45.0, 6.0, 1.0
 
 
 def gains(p: dict, axis: str) -> tuple[float, float]:
+    """The loop's (stiffness, damping): for the velocity loop (integral gain, P gain)."""
+    if axis == 'velocity':
+        return p['body_control.velocity_integral_gain'], p['body_control.velocity_gain']
     if axis == 'altitude':
         return p['body_control.altitude_stiffness'], p['body_control.altitude_damping']
     k = 0 if axis == 'roll' else 1
@@ -109,7 +117,8 @@ def main() -> int:
             failed += not ok(run)
             legs = 6 - len(lifted)
             print(f'{axis:8s} {legs} legs {1e3 * delay:4.0f} ms  as it runs: {fmt(run)}')
-            print(f'{"":8s} {"":6s} {"":7s} stiffness and damping alone: {fmt(lin)}')
+            alone = 'P and walk mode\'s integral' if axis == 'velocity' else 'stiffness and damping alone'
+            print(f'{"":8s} {"":6s} {"":7s} {alone}: {fmt(lin)}')
     p = P.load(overrides=overrides)
     if args.design:
         for axis in axes:

@@ -75,3 +75,16 @@ def test_on_six_legs_the_altitude_and_pitch_loops_have_their_margins(axis):
     r = L.identify(P.load(), axis, freqs=(0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0))
     m = L.margins(r.f, r.loop)
     assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m
+
+
+def test_the_velocity_loop_is_the_body_mass_behind_its_p_term():
+    """Motion mode at a standstill: the feedback is the P term on the odometry's velocity, and at
+    low frequency the plant from the x force to that velocity is the body's mass, 1 / (M w), its
+    integral the distance travelled."""
+    p = P.load()
+    r = L.identify(p, 'velocity', freqs=(0.45, 0.6))
+    assert np.allclose(L.linear_loop(r, 0.0, p['body_control.velocity_gain']), r.loop, rtol=0.02)
+    w = 2.0 * math.pi * r.f
+    mass = p['machine.mass'] * w * np.abs(r.p_rate)
+    assert np.all((0.6 < mass) & (mass < 1.3)), mass
+    assert np.allclose(r.p_y * 1j * w, r.p_rate, rtol=0.1)      # a sum over body cycles: half a cycle ahead

@@ -65,5 +65,5 @@ class Estimator:
         if both:
             now, before = (np.array([f[i] for i in both]) for f in (feet, self._feet_before))
             v = np.mean(-(now - before) / dt - np.cross(np.asarray(gyro, float), 0.5 * (now + before)), axis=0)
-            self.velocity += 0.3 * (v[:2] - self.velocity)
+            self.velocity += self.p['body_control.odometry_filter'] * (v[:2] - self.velocity)
         self._feet_before = {i: np.asarray(f, float).copy() for i, f in feet.items()}

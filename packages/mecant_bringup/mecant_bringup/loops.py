@@ -1,4 +1,4 @@
-"""The posture loops identified on the standing machine: frequency responses, loop gains, margins.
+"""The posture loops and the velocity feedback identified on the standing machine: frequency responses, loop gains, margins.
 
 The body controller's posture loops (:class:`mecant_body_ctrl.posture.Posture`)
 close on one correction wrench. :func:`identify` runs the offline machine
@@ -12,6 +12,15 @@ the plant's frequency responses are ``P_y = Y / U`` and ``P_rate = R / U``
 and the loop gain as it runs is ``L = -FB / U`` (every term, the thesis's
 rules included), each from the Fourier coefficients at the excitation
 frequency over whole periods after a settling time.
+
+The ``velocity`` axis is the horizontal velocity feedback of motion and walk
+modes (:class:`mecant_body_ctrl.reference.VelocityFeedback`): the machine
+stands in motion mode with a zero velocity reference, the excitation is added
+to the feedback's force along the body's x axis, and the loop sees the
+odometry's velocity (the rate) and its integral (``y``, the distance the body
+has moved as the odometry measures it). Its loop runs with the P term
+alone (motion mode); walk mode's integral is the "stiffness" of
+:func:`linear_loop` on the identified plant and the P gain its "damping".
 
 :func:`linear_loop` gives the loop gain of the stiffness and damping terms
 alone for any gains on the identified plant (``L = K P_y + D P_rate``), and
@@ -28,9 +37,9 @@ import numpy as np
 
 __all__ = ['AXES', 'Response', 'identify', 'linear_loop', 'margins', 'rate_filter', 'FREQUENCIES']
 
-AXES = ('altitude', 'roll', 'pitch')
+AXES = ('altitude', 'roll', 'pitch', 'velocity')
 FREQUENCIES = (0.3, 0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0, 5.0, 6.3, 8.0)   # [Hz]
-AMPLITUDE = {'altitude': 600.0, 'roll': 400.0, 'pitch': 800.0}                          # [N, N m]
+AMPLITUDE = {'altitude': 600.0, 'roll': 400.0, 'pitch': 800.0, 'velocity': 400.0}      # [N, N m]
 
 
 @dataclass
@@ -74,36 +83,57 @@ def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FRE
     k = AXES.index(axis)
     amp = AMPLITUDE[axis] if amplitude is None else amplitude
     m = OfflineMachine(p, scenario, seed)
-    posture = m.body.posture
-    original = posture.correction
     plan = _schedule(freqs)
     start = [None]
     rec: list[tuple[float, float, float, float, float]] = []      # t, y, rate, fb, d
     prev = [None]
 
-    def excited(t, dt, support, *, altitude, altitude_ref, roll, pitch, gyro, up):
-        corr = original(t, dt, support, altitude=altitude, altitude_ref=altitude_ref, roll=roll, pitch=pitch,
-                        gyro=gyro, up=up)
-        if start[0] is None:
-            return corr
-        y = (altitude, roll, pitch)[k]
-        if k == 0:
-            rate = 0.0 if prev[0] is None else (altitude - prev[0]) / dt
-            prev[0] = altitude
-            fb = float(corr[:3] @ up)
-        else:
-            rate = float(gyro[k - 1])
-            fb = float(corr[2 + k])
-        te = t - start[0]
+    def excitation(te: float) -> float:          # [s] since the start -> the excitation
         seg = next((s for s in plan if s[0] <= te < s[2]), None)
-        d = 0.0 if seg is None else amp * math.sin(2.0 * math.pi * freqs[plan.index(seg)] * (te - seg[0]))
-        if k == 0:
-            corr[:3] += d * up
-        else:
-            corr[2 + k] += d
-        rec.append((te, y, rate, fb, d))
-        return corr
-    posture.correction = excited
+        return 0.0 if seg is None else amp * math.sin(2.0 * math.pi * freqs[plan.index(seg)] * (te - seg[0]))
+
+    if axis == 'velocity':
+        feedback = m.body.velocity_feedback
+        original = feedback.update
+        clock = [0.0, 0.0]                                  # time since the start, distance travelled
+
+        def excited(v_ref, v, dt, integrate=True):
+            force = original(v_ref, v, dt, integrate)
+            if start[0] is None:
+                return force
+            te, d = clock[0], excitation(clock[0])
+            clock[0] += dt
+            clock[1] += float(v[0]) * dt
+            rec.append((te, clock[1], float(v[0]), float(force[0]), d))
+            return force + np.array([d, 0.0])
+        feedback.update = excited
+        m.body.set_mode('motion')
+    else:
+        posture = m.body.posture
+        original = posture.correction
+
+        def excited(t, dt, support, *, altitude, altitude_ref, roll, pitch, gyro, up):
+            corr = original(t, dt, support, altitude=altitude, altitude_ref=altitude_ref, roll=roll, pitch=pitch,
+                            gyro=gyro, up=up)
+            if start[0] is None:
+                return corr
+            y = (altitude, roll, pitch)[k]
+            if k == 0:
+                rate = 0.0 if prev[0] is None else (altitude - prev[0]) / dt
+                prev[0] = altitude
+                fb = float(corr[:3] @ up)
+            else:
+                rate = float(gyro[k - 1])
+                fb = float(corr[2 + k])
+            te = t - start[0]
+            d = excitation(te)
+            if k == 0:
+                corr[:3] += d * up
+            else:
+                corr[2 + k] += d
+            rec.append((te, y, rate, fb, d))
+            return corr
+        posture.correction = excited
     try:
         m.run(1.0)
         if legs_lifted:

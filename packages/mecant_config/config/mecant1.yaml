@@ -170,6 +170,7 @@
       rule_period: 0.16            # [s] altitude/attitude rules (4.1.3)
       stale_leg_timeout: 0.08      # [s] two servo intervals: a leg state older than this leaves the support
       accel_filter: 0.3            # [-] first-order exponential filter weight on new accelerations (Eq. 17)
+      odometry_filter: 0.3         # [-] ... on a new odometry speed of the supporting feet (the velocity feedback's)
       k_fric: 500.0                # [N/(m/s)] general friction compensation (Eq. 21, 2.4: ~200 N at walking speed)
       max_speed: [0.3, 0.2, 0.1]   # [m/s] joystick full scale vx, vy, vz
       max_rate: [0.1, 0.1, 0.2]    # [rad/s] joystick full scale wx, wy, wz

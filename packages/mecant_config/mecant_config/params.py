@@ -161,6 +161,7 @@ SCHEMA: dict[str, Spec] = {
     'body_control.rule_period': _f('altitude/attitude rule interval [s] (4.1.3)', 0.01, 1.0),
     'body_control.stale_leg_timeout': _f('age after which a leg state is stale [s]', 0.01, 1.0),
     'body_control.accel_filter': _f('exponential filter weight of new accelerations (Eq. 17)', 0.0, 1.0),
+    'body_control.odometry_filter': _f('exponential filter weight of a new odometry speed [-]', 0.01, 1.0),
     'body_control.k_fric': _f('general friction compensation k_fric [N s/m] (Eq. 21)', 0.0, 1e5),
     'body_control.max_speed': _l('joystick full-scale velocity vx vy vz [m/s]', 3, 0.0, 2.0),
     'body_control.max_rate': _l('joystick full-scale rates wx wy wz [rad/s]', 3, 0.0, 2.0),
