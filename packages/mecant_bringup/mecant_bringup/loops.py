@@ -75,8 +75,8 @@ def _coefficient(t, x, f) -> complex:
 
 def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FREQUENCIES,
              amplitude: float | None = None, settle: float = 3.0, seed: int = 0, scenario: str = 'flat') -> Response:
-    """Stepped-sine identification of one posture loop of the machine standing on ``scenario``
-    with ``legs_lifted`` held in the air (offline runner)."""
+    """Stepped-sine identification of one posture loop (or of the velocity feedback, in motion
+    mode) of the machine standing on ``scenario`` with ``legs_lifted`` held in the air (offline runner)."""
     from mecant_config.timing import to_s
 
     from .offline import OfflineMachine

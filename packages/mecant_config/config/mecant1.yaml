@@ -86,11 +86,11 @@
       controller: "pi"             # pi | compliance | fuzzy | hybrid (5.3)
       # Per-axis scale of force-domain parameters (gains, friction classes):
       # horizontal, vertical, rotary; vertical = 1 (the thesis tuned the vertical actuator, 5.4.1).
-      axis_scale: [1.0, 1.0, 0.01]
-      # The rotary's 0.01 (N m per vertical-equivalent N; its gains per N m scale with 1/0.01) was chosen on the
-      # identified velocity loop: the rotaries carry the body's x force, and their force loop's lag sat in that
-      # loop (scripts/identify_loops.py --axes velocity: six legs at 0 ms PM 37 -> 55 deg, GM 5.2 -> 7.6 dB from
-      # 0.02; 0.007: 62 deg, 9.4 dB, but walk_flat at 10 ms per hop slipped at 0.54; docs/CLOSED_LOOP.md, Margins)
+      axis_scale: [1.0, 1.0, 0.02]
+      # The rotaries carry the body's x force; their force loop's lag is in the velocity feedback's loop. At 0.01
+      # (their gains per N m doubled) that loop has PM 55 deg / GM 7.6 dB at 0 ms (0.02: 37 deg / 5.2 dB) and the
+      # walks slip less at 0 and 10 ms per hop, but at 20 ms walk_flat slips more (0.48/0.67/0.47 -> 0.72/0.41/0.77,
+      # seeds 0-2) and walk_hole tilts more: docs/CLOSED_LOOP.md, Margins
       pi_p_gain: 3.80e-4            # [V/N] constant small P (5.3.2)
       # I-gain table over |force reference| (Fig. 52), written by scripts/tune_pi.py (Eq. 73)
       pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 20000.0]   # [N]
