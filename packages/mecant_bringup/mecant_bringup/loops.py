@@ -73,6 +73,57 @@ def _coefficient(t, x, f) -> complex:
     return complex(2.0 / len(t) * np.sum((np.asarray(x) - np.mean(x)) * np.exp(-1j * w * np.asarray(t))))
 
 
+def _hook_velocity(m, excitation, started, rec) -> None:
+    """Excite the x force of ``m``'s velocity feedback (motion mode) and record, per body cycle,
+    (time since the start, distance travelled by the odometry, its velocity, the P term, excitation)."""
+    feedback = m.body.velocity_feedback
+    original = feedback.update
+    clock = [0.0, 0.0]                                  # time since the start, distance travelled
+
+    def excited(v_ref, v, dt, integrate=True):
+        force = original(v_ref, v, dt, integrate)
+        if started() is None:
+            return force
+        te, d = clock[0], excitation(clock[0])
+        clock[0] += dt
+        clock[1] += float(v[0]) * dt
+        rec.append((te, clock[1], float(v[0]), float(force[0]), d))
+        return force + np.array([d, 0.0])
+    feedback.update = excited
+    m.body.set_mode('motion')
+
+
+def _hook_posture(m, k: int, excitation, started, rec) -> None:
+    """Excite posture axis ``k`` (altitude along the path-frame vertical, roll or pitch torque) of
+    ``m``'s correction wrench and record (time since the start, y, rate, feedback, excitation)."""
+    posture = m.body.posture
+    original = posture.correction
+    prev = [None]
+
+    def excited(t, dt, support, *, altitude, altitude_ref, roll, pitch, gyro, up):
+        corr = original(t, dt, support, altitude=altitude, altitude_ref=altitude_ref, roll=roll, pitch=pitch,
+                        gyro=gyro, up=up)
+        if started() is None:
+            return corr
+        y = (altitude, roll, pitch)[k]
+        if k == 0:
+            rate = 0.0 if prev[0] is None else (altitude - prev[0]) / dt
+            prev[0] = altitude
+            fb = float(corr[:3] @ up)
+        else:
+            rate = float(gyro[k - 1])
+            fb = float(corr[2 + k])
+        te = t - started()
+        d = excitation(te)
+        if k == 0:
+            corr[:3] += d * up
+        else:
+            corr[2 + k] += d
+        rec.append((te, y, rate, fb, d))
+        return corr
+    posture.correction = excited
+
+
 def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FREQUENCIES,
              amplitude: float | None = None, settle: float = 3.0, seed: int = 0, scenario: str = 'flat') -> Response:
     """Stepped-sine identification of one posture loop (or of the velocity feedback, in motion
@@ -86,54 +137,15 @@ def identify(p: dict, axis: str, *, legs_lifted: tuple[int, ...] = (), freqs=FRE
     plan = _schedule(freqs)
     start = [None]
     rec: list[tuple[float, float, float, float, float]] = []      # t, y, rate, fb, d
-    prev = [None]
 
     def excitation(te: float) -> float:          # [s] since the start -> the excitation
         seg = next((s for s in plan if s[0] <= te < s[2]), None)
         return 0.0 if seg is None else amp * math.sin(2.0 * math.pi * freqs[plan.index(seg)] * (te - seg[0]))
 
     if axis == 'velocity':
-        feedback = m.body.velocity_feedback
-        original = feedback.update
-        clock = [0.0, 0.0]                                  # time since the start, distance travelled
-
-        def excited(v_ref, v, dt, integrate=True):
-            force = original(v_ref, v, dt, integrate)
-            if start[0] is None:
-                return force
-            te, d = clock[0], excitation(clock[0])
-            clock[0] += dt
-            clock[1] += float(v[0]) * dt
-            rec.append((te, clock[1], float(v[0]), float(force[0]), d))
-            return force + np.array([d, 0.0])
-        feedback.update = excited
-        m.body.set_mode('motion')
+        _hook_velocity(m, excitation, lambda: start[0], rec)
     else:
-        posture = m.body.posture
-        original = posture.correction
-
-        def excited(t, dt, support, *, altitude, altitude_ref, roll, pitch, gyro, up):
-            corr = original(t, dt, support, altitude=altitude, altitude_ref=altitude_ref, roll=roll, pitch=pitch,
-                            gyro=gyro, up=up)
-            if start[0] is None:
-                return corr
-            y = (altitude, roll, pitch)[k]
-            if k == 0:
-                rate = 0.0 if prev[0] is None else (altitude - prev[0]) / dt
-                prev[0] = altitude
-                fb = float(corr[:3] @ up)
-            else:
-                rate = float(gyro[k - 1])
-                fb = float(corr[2 + k])
-            te = t - start[0]
-            d = excitation(te)
-            if k == 0:
-                corr[:3] += d * up
-            else:
-                corr[2 + k] += d
-            rec.append((te, y, rate, fb, d))
-            return corr
-        posture.correction = excited
+        _hook_posture(m, k, excitation, lambda: start[0], rec)
     try:
         m.run(1.0)
         if legs_lifted:
