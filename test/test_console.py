@@ -1,6 +1,7 @@
 """Clean start and stop: every console script and script answers --help at once; nodes stop on
 SIGINT/SIGTERM within a second whatever their clock; each leg node is named after its leg."""
 import pathlib
+import resource
 import shutil
 import signal
 import subprocess
@@ -24,12 +25,17 @@ SCRIPTS = sorted(p.name for p in (REPO / 'scripts').glob('*.py'))
 @pytest.mark.parametrize('argv', [[c] for c in CONSOLE] +
                          [[sys.executable, str(REPO / 'scripts' / s)] for s in SCRIPTS], ids=CONSOLE + SCRIPTS)
 def test_help_prints_the_usage_and_exits_at_once(argv):
-    t0 = time.monotonic()
+    """Judged on the CPU the child used (about 2 s for a script importing matplotlib), which the
+    parallel suite's load does not stretch as it stretches wall time; a node that spins instead
+    burns CPU until the timeout."""
     argv = [console(argv[0]), *argv[1:]] if argv[0] in CONSOLE else argv
-    done = subprocess.run([*argv, '--help'], capture_output=True, text=True, timeout=30, cwd=REPO)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    done = subprocess.run([*argv, '--help'], capture_output=True, text=True, timeout=60, cwd=REPO)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     assert done.returncode == 0, done.stderr[-2000:]
     assert 'usage' in done.stdout.lower(), done.stdout[:500]
-    assert time.monotonic() - t0 < 15.0
+    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+    assert cpu < 8.0, f'--help used {cpu:.1f} s of CPU'
 
 
 def wait_for_node(domain_id: int, name: str, timeout: float = 60.0) -> None:
