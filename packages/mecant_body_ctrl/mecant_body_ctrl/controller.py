@@ -239,14 +239,15 @@ class BodyController:
         if not legs:
             return Cycle(hold, problem='no leg state yet: legs hold')
         try:
-            out = self.step(t, legs, attitude[0], attitude[1], attitude[2], op)
+            out = self.step(t, legs, *attitude[:3], op, accel=attitude[3] if len(attitude) > 3 else None)
         except RejectedInput as exc:
             return Cycle(hold, problem=f'input refused: {exc}; legs hold')
         commands = leg_commands(out, self.leg_mode, self.p['body_control.ground_search_force'])
         return Cycle({i: commands.get(i, idle) for i in range(1, 7)}, out)
 
-    def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator) -> BodyOutput:
-        """One body-force cycle at time ``t`` [s]."""
+    def step(self, t: float, legs: dict[int, LegInput], roll: float, pitch: float, gyro, op: Operator,
+             accel=None) -> BodyOutput:
+        """One body-force cycle at time ``t`` [s]; ``accel``: the IMU's specific force [m/s^2], body frame."""
         if self.mode == 'walk':
             self.walking.plan(t, fresh(self.p, t, legs), op, support=self.support, held=self._held,
                               altitude_ref=self.altitude_ref, can_lift=self.can_lift,
@@ -254,7 +255,7 @@ class BodyController:
         elif self.mode == 'motion':
             self.walking.reach(fresh(self.p, t, legs), op)
         self.support.unloading = {i: s for i, s in self.support.unloading.items() if i in self.support.lifted}
-        out = self._step(t, legs, roll, pitch, gyro, op)
+        out = self._step(t, legs, roll, pitch, gyro, op, accel)
         out.search = self.searching(t, legs, out.support)
         out.swing = self.walking.swing_targets(legs, out.support, self.support.lifted)
         self._held = out.held
@@ -290,7 +291,7 @@ class BodyController:
             return False
         return True
 
-    def _step(self, t, legs, roll, pitch, gyro, op) -> BodyOutput:
+    def _step(self, t, legs, roll, pitch, gyro, op, accel=None) -> BodyOutput:
         t0 = time.perf_counter()
         for name, v in (('roll', roll), ('pitch', pitch)):
             if not np.isfinite(v) or abs(v) > 0.8:
@@ -303,7 +304,8 @@ class BodyController:
         support = self.support.select(t, legs)
         msgs: list[str] = []
         f_roll, f_pitch = self.estimator.attitude(roll, pitch, gyro, dt)
-        self.estimator.odometry({i: legs[i].foot for i in support}, dt, gyro)   # for the velocity feedback
+        self.estimator.odometry({i: legs[i].foot for i in support}, dt, gyro,   # for the velocity feedback
+                                accel=accel, attitude=(f_roll, f_pitch))
         self.places.update(legs, support, dt, roll=f_roll, pitch=f_pitch, leg_mode=self.leg_mode,
                            force_held=self.support.force_held(),
                            body_motion=(self._velocity, float(self._rate[2])) if self.mode in ('motion', 'walk') else None)

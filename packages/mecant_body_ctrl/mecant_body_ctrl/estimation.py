@@ -10,7 +10,12 @@
   frame, each foot's noticed sinkage added (:mod:`mecant_body_ctrl.sinkage`):
   over the surface where the feet landed, not over feet sunk since.
 * Speed over the ground: odometry from the supporting feet, which stay where
-  they are while the body moves and turns over them.
+  they are while the body moves and turns over them, filtered
+  (``body_control.odometry_filter``). With ``body_control.accelerometer_fusion``
+  the filter is complementary: between odometry speeds it integrates the
+  IMU's horizontal acceleration, so the filter's lag is not in the velocity
+  feedback's loop (the odometry still sets the speed at low frequency; the
+  accelerometer's bias b leaves b times the filter's time constant).
 """
 from __future__ import annotations
 
@@ -55,7 +60,8 @@ class Estimator:
             z = z + np.array([sunk[i] for i in support])
         return float(-z.mean())
 
-    def odometry(self, feet: dict[int, np.ndarray], dt: float, gyro=(0.0, 0.0, 0.0)) -> None:
+    def odometry(self, feet: dict[int, np.ndarray], dt: float, gyro=(0.0, 0.0, 0.0), accel=None,
+                 attitude=(0.0, 0.0)) -> None:
         """The body moves against its ground-fixed supporting ``feet`` (leg -> body-frame position).
 
         A foot fixed on the ground moves in the body frame at -v - w x p (rigid body, body rates
@@ -65,5 +71,19 @@ class Estimator:
         if both:
             now, before = (np.array([f[i] for i in both]) for f in (feet, self._feet_before))
             v = np.mean(-(now - before) / dt - np.cross(np.asarray(gyro, float), 0.5 * (now + before)), axis=0)
+            if accel is not None and self.p['body_control.accelerometer_fusion']:
+                self.velocity = self.velocity + dt * horizontal_acceleration(accel, attitude, gyro, self.velocity,
+                                                                             self.p['machine.gravity'])
             self.velocity += self.p['body_control.odometry_filter'] * (v[:2] - self.velocity)
         self._feet_before = {i: np.asarray(f, float).copy() for i, f in feet.items()}
+
+
+def horizontal_acceleration(accel, attitude, gyro, velocity, g: float) -> np.ndarray:
+    """The body's acceleration along its own x and y [m/s^2] from the accelerometer's specific force
+    (body frame): gravity, seen through the (roll, pitch) ``attitude``, taken off, and the rotation
+    of the body frame under the body's ``velocity`` (dv/dt = a - w x v)."""
+    roll, pitch = attitude
+    f = np.asarray(accel, float)
+    a = f[:2] + g * np.array([np.sin(pitch), -np.sin(roll) * np.cos(pitch)])
+    w = float(np.asarray(gyro, float)[2])
+    return a - w * np.array([-velocity[1], velocity[0]])

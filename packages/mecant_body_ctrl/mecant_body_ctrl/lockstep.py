@@ -3,7 +3,6 @@ states and which operator input each cycle uses (:mod:`mecant_config.timing`). T
 and the offline runner both ask :meth:`BodyLockstep.next`."""
 from __future__ import annotations
 
-import numpy as np
 
 from mecant_config.timing import Inbox, Transport, grids, to_ns
 
@@ -11,7 +10,7 @@ from .controller import LegInput, Operator
 
 __all__ = ['BodyLockstep']
 
-Attitude = tuple[float, float, np.ndarray]     # roll, pitch [rad], gyro [rad/s]
+Attitude = tuple      # roll, pitch [rad], gyro [rad/s], specific force [m/s^2] (the IMU's; may be left out)
 
 
 class BodyLockstep:

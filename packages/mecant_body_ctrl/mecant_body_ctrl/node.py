@@ -65,7 +65,7 @@ class BodyControllerNode(Node):
         self.add_on_set_parameters_callback(self._on_parameters)
         self.add_on_set_parameters_callback(validator(PREFIXES))   # rclpy runs the last added first
         self.legs: dict[int, LegInput] = {}
-        self.attitude = None           # (roll, pitch, gyro, stamp)
+        self.attitude = None           # (roll, pitch, gyro, specific force, stamp)
         self.operator = Operator()
         self._last_joy = None
         self._bad_inputs: list[str] = []
@@ -129,17 +129,20 @@ class BodyControllerNode(Node):
             self.legs[topic_id] = leg
 
     def _on_imu(self, m: Imu) -> None:
-        q, g = m.orientation, m.angular_velocity
+        q, g, a = m.orientation, m.angular_velocity, m.linear_acceleration
         try:
             roll, pitch = attitude_from_quaternion(q.x, q.y, q.z, q.w)
             if not all(math.isfinite(v) for v in (g.x, g.y, g.z)):
                 raise RejectedInput('imu angular_velocity is not finite')
+            if not all(math.isfinite(v) for v in (a.x, a.y, a.z)):
+                raise RejectedInput('imu linear_acceleration is not finite')
         except RejectedInput as exc:
             return self._reject(str(exc))
         if self.lockstep:
-            self.schedule.put_imu(stamp_ns(m.header.stamp), (roll, pitch, np.array([g.x, g.y, g.z])))
+            self.schedule.put_imu(stamp_ns(m.header.stamp), (roll, pitch, np.array([g.x, g.y, g.z]),
+                                                             np.array([a.x, a.y, a.z])))
             return self._advance()
-        self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), self.now())
+        self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), np.array([a.x, a.y, a.z]), self.now())
 
     def _on_joy(self, m: Joy) -> None:
         try:
@@ -200,8 +203,8 @@ class BodyControllerNode(Node):
         t = self.now()
         if self._last_joy is None or t - self._last_joy > self.core.p['body_control.joy_timeout']:
             self.operator.deadman = False
-        fresh = self.attitude is not None and t - self.attitude[3] <= 0.2
-        self._cycle(t, self.legs, self.attitude[:3] if fresh else None, self.operator, self.get_clock().now().to_msg())
+        fresh = self.attitude is not None and t - self.attitude[4] <= 0.2
+        self._cycle(t, self.legs, self.attitude[:4] if fresh else None, self.operator, self.get_clock().now().to_msg())
 
     def _advance(self, give_up: bool = False) -> None:
         """Lockstep: run every cycle instant whose inputs have arrived."""

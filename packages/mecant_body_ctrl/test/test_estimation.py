@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from mecant_body_ctrl import reference as R
-from mecant_body_ctrl.estimation import Estimator
+from mecant_body_ctrl.estimation import Estimator, horizontal_acceleration
 from mecant_config import params
 
 P = params.load()
@@ -62,3 +62,27 @@ def test_odometry_does_not_read_a_pitching_body_as_speed():
         return est.velocity
     assert abs(speed(False)[0]) == pytest.approx(w * 0.61, rel=0.05)    # w times the height, without the rates
     assert np.abs(speed(True)).max() < 1e-3
+
+
+def test_a_tilted_body_at_rest_reads_no_acceleration():
+    g = P['machine.gravity']
+    for roll, pitch in ((0.05, 0.0), (0.0, -0.08), (0.04, 0.07)):
+        at_rest = g * (R.path_to_body(roll, pitch) @ np.array([0.0, 0.0, 1.0]))   # the accelerometer's reading
+        assert horizontal_acceleration(at_rest, (roll, pitch), np.zeros(3), np.zeros(2), g) == \
+            pytest.approx(np.zeros(2), abs=1e-12)
+
+
+def test_the_accelerometer_takes_the_lag_out_of_the_odometry_speed():
+    """The body speeds up at 0.5 m/s^2 over feet that stay put: the filtered odometry lags the speed
+    by about a time constant's worth, the speed fused with the accelerometer by much less."""
+    a, g = np.array([0.5, -0.2]), P['machine.gravity']
+
+    def lag(fusion):
+        est = Estimator({**P, 'body_control.accelerometer_fusion': fusion})
+        for k in range(30):
+            est.odometry({i: FEET[i - 1] - np.r_[0.5 * a * (k * DT) ** 2, 0.0] for i in range(1, 7)}, DT,
+                         accel=np.r_[a, g], attitude=(0.0, 0.0))
+        return np.linalg.norm(a * 29 * DT - est.velocity)
+    alone = lag(False)
+    assert alone == pytest.approx(np.linalg.norm(a) * DT * (1 / P['body_control.odometry_filter'] - 0.5), rel=0.05)
+    assert lag(True) < 0.2 * alone

@@ -164,7 +164,7 @@ class OfflineMachine:
                                                          s.pressure_b, float(s.supply)))
         imu = self.sim.imu(self.p['sim.sensor_period'])
         self.body_schedule.put_imu(t, (*attitude_from_quaternion(*quaternion_from_roll_pitch(imu.roll, imu.pitch)),
-                                       np.array(imu.rate.tolist())))
+                                       np.array(imu.rate.tolist()), np.array(imu.specific_force.tolist())))
         truth = self.sim.truth()
         self.digest.add_truth(t, truth)
         if self.series is not None:

@@ -175,6 +175,7 @@
       stale_leg_timeout: 0.08      # [s] two servo intervals: a leg state older than this leaves the support
       accel_filter: 0.3            # [-] first-order exponential filter weight on new accelerations (Eq. 17)
       odometry_filter: 0.3         # [-] ... on a new odometry speed of the supporting feet (the velocity feedback's)
+      accelerometer_fusion: true   # between odometry speeds the filter integrates the IMU's horizontal acceleration
       k_fric: 500.0                # [N/(m/s)] general friction compensation (Eq. 21, 2.4: ~200 N at walking speed)
       max_speed: [0.3, 0.2, 0.1]   # [m/s] joystick full scale vx, vy, vz
       max_rate: [0.1, 0.1, 0.2]    # [rad/s] joystick full scale wx, wy, wz
@@ -313,3 +314,4 @@
       noise_ripple_frequency: 150.0  # [Hz] pump ripple frequency. est.
       noise_gyro: 2.0e-3           # [rad/s] rate gyro noise. est.
       noise_inclinometer: 2.0e-3   # [rad] inclinometer noise. est.
+      noise_accelerometer: 0.02    # [m/s^2] accelerometer noise (a MEMS IMU's at 100 Hz). est.

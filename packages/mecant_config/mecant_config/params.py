@@ -162,6 +162,7 @@ SCHEMA: dict[str, Spec] = {
     'body_control.stale_leg_timeout': _f('age after which a leg state is stale [s]', 0.01, 1.0),
     'body_control.accel_filter': _f('exponential filter weight of new accelerations (Eq. 17)', 0.0, 1.0),
     'body_control.odometry_filter': _f('exponential filter weight of a new odometry speed [-]', 0.01, 1.0),
+    'body_control.accelerometer_fusion': Spec(bool, 'the odometry speed filter integrates the IMU\'s acceleration'),
     'body_control.k_fric': _f('general friction compensation k_fric [N s/m] (Eq. 21)', 0.0, 1e5),
     'body_control.max_speed': _l('joystick full-scale velocity vx vy vz [m/s]', 3, 0.0, 2.0),
     'body_control.max_rate': _l('joystick full-scale rates wx wy wz [rad/s]', 3, 0.0, 2.0),
@@ -266,6 +267,7 @@ SCHEMA: dict[str, Spec] = {
     'sim.noise_ripple_frequency': _f('pump ripple frequency [Hz]', 1.0, 1000.0),
     'sim.noise_gyro': _f('rate gyro noise [rad/s]', 0.0, 0.1),
     'sim.noise_inclinometer': _f('inclinometer noise [rad]', 0.0, 0.1),
+    'sim.noise_accelerometer': _f('accelerometer noise [m/s^2]', 0.0, 10.0),
 }
 
 

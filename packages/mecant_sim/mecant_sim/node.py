@@ -299,10 +299,11 @@ class SimulatorNode(Node):
         serialises a message at once, so one object serves every instant)."""
         n = self.sim.noise
         self._leg_msgs = {i: LegSensors(leg_id=i, header=Header(frame_id=f'leg_{i}')) for i in LEGS}
-        ni, ng = n['inclinometer'], n['gyro']
+        ni, ng, na = n['inclinometer'], n['gyro'], n['accelerometer']
         self._imu_msg = Imu(header=Header(frame_id='base_link'),
                             orientation_covariance=[ni ** 2, 0, 0, 0, ni ** 2, 0, 0, 0, 1e6],    # yaw unknown
-                            angular_velocity_covariance=[ng ** 2, 0, 0, 0, ng ** 2, 0, 0, 0, ng ** 2])
+                            angular_velocity_covariance=[ng ** 2, 0, 0, 0, ng ** 2, 0, 0, 0, ng ** 2],
+                            linear_acceleration_covariance=[na ** 2, 0, 0, 0, na ** 2, 0, 0, 0, na ** 2])
         self._odom_msg = Odometry(header=Header(frame_id='world'), child_frame_id='base_link')
         self._force_msgs = {i: WrenchStamped(header=Header(frame_id='base_link')) for i in LEGS}
         self._sink_msg = Float64MultiArray()

@@ -192,7 +192,7 @@ def parse(data: Any, source: str = '<scenario>') -> Scenario:
                           stiffness=_num('sledge.stiffness', sl.get('stiffness', 5e4), 1e2, 1e7),
                           attach=_vec('sledge.attach', sl.get('attach', [-1.3, 0.0, 0.0]), 3))
     noise = _keys('noise', d.get('noise', {}), ('position', 'velocity', 'pressure', 'ripple', 'ripple_frequency',
-                                                 'gyro', 'inclinometer'))
+                                                 'gyro', 'inclinometer', 'accelerometer'))
     s.noise = {k: _num(f'noise.{k}', v, 0.0, 1e9) for k, v in noise.items()}
     return s
 

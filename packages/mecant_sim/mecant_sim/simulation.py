@@ -109,7 +109,8 @@ class Simulation:
         s = self.scenario
         self.rng = np.random.default_rng(self.seed)
         self.noise = {k: s.noise.get(k, self.p[f'sim.noise_{k}']) for k in (
-            'position', 'velocity', 'pressure', 'ripple', 'ripple_frequency', 'gyro', 'inclinometer')}
+            'position', 'velocity', 'pressure', 'ripple', 'ripple_frequency', 'gyro', 'inclinometer', 'accelerometer')}
+        self.accel_rng = np.random.default_rng([self.seed, 1])   # its own stream: the others' draws stay as they were
         self.ripple_phase = self.rng.uniform(0, 2 * np.pi, 37)
         self.terrain = s.terrain
         self.t = 0.0
@@ -443,7 +444,8 @@ class Simulation:
         self.incl = np.array([roll, pitch]) if self.incl is None else self.incl + w * (np.array([roll, pitch]) - self.incl)
         noise = self.rng.normal(0, self.noise['inclinometer'], 2)
         return ImuSample(float(self.incl[0] + noise[0]), float(self.incl[1] + noise[1]),
-                         rot.T @ ang + self.rng.normal(0, self.noise['gyro'], 3), f_body)
+                         rot.T @ ang + self.rng.normal(0, self.noise['gyro'], 3),
+                         f_body + self.accel_rng.normal(0, self.noise['accelerometer'], 3))
 
     def truth(self) -> Truth:
         bc = self.bc
