@@ -30,7 +30,7 @@ def rig(mecant_nodes):
     pubs = {i: io.create_publisher(LegState, f'leg_{i}/state', 10) for i in range(1, 7)}
     imu = io.create_publisher(Imu, 'imu', 10)
 
-    def feed(skip=(), bad_id=None):
+    def feed(skip=(), bad_id=None, accel=None):
         stamp = io.get_clock().now().to_msg()
         for i in range(1, 7):
             if i in skip:
@@ -45,6 +45,8 @@ def rig(mecant_nodes):
         msg = Imu()
         msg.header.stamp = stamp
         msg.orientation.w = 1.0
+        if accel is not None:
+            msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z = accel
         imu.publish(msg)
     return graph, body, io, got, feed
 
@@ -82,10 +84,20 @@ def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):
             break
     assert fresh[3].mode == fresh[6].mode == LegCommand.MODE_IDLE        # out of the support: told to hold
     carrying = {i: c for i, c in fresh.items() if c.mode != LegCommand.MODE_IDLE}
-    assert set(carrying) == {1, 2, 4, 5}
+    assert set(carrying) == {1, 2, 4, 5}, [s.message for d in got['diag'][-3:] for s in d.status]
     total = sum(c.force.z for c in carrying.values())
     assert total == pytest.approx(1223 * 9.81, rel=0.02)
     assert any('leg_id 9' in s.message for d in got['diag'] for s in d.status)
+
+
+def test_a_non_finite_acceleration_is_refused_and_named(rig):
+    graph, body, io, got, feed = rig
+    run(graph, feed, 0.3)
+    run(graph, feed, 0.2, accel=(float('nan'), 0.0, 9.81))
+    got['cmd'].clear()
+    run(graph, feed, 1.2, accel=(0.0, 0.0, 9.81))                     # good samples again: carried on
+    assert any('linear_acceleration is not finite' in s.message for d in got['diag'] for s in d.status)
+    assert len(got['cmd']) == 6 and all(c.mode != LegCommand.MODE_IDLE for c in got['cmd'].values())
 
 
 def test_services_refuse_bad_values(rig):

@@ -299,6 +299,8 @@ class BodyController:
         gyro = np.asarray(gyro, float)
         if gyro.shape != (3,) or not np.all(np.isfinite(gyro)):
             raise RejectedInput('gyro rates must be three finite numbers')
+        if accel is not None and (np.shape(accel) != (3,) or not np.all(np.isfinite(accel))):
+            raise RejectedInput('the specific force must be three finite numbers')
         dt = self.p['body_control.period'] if self._last_t is None else max(1e-3, t - self._last_t)
         self._last_t = t
         support = self.support.select(t, legs)

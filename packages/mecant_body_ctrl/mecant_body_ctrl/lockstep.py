@@ -3,14 +3,13 @@ states and which operator input each cycle uses (:mod:`mecant_config.timing`). T
 and the offline runner both ask :meth:`BodyLockstep.next`."""
 from __future__ import annotations
 
-
 from mecant_config.timing import Inbox, Transport, grids, to_ns
 
 from .controller import LegInput, Operator
 
 __all__ = ['BodyLockstep']
 
-Attitude = tuple      # roll, pitch [rad], gyro [rad/s], specific force [m/s^2] (the IMU's; may be left out)
+Attitude = tuple      # roll, pitch [rad], gyro [rad/s][, the IMU's specific force [m/s^2] or None]
 
 
 class BodyLockstep:

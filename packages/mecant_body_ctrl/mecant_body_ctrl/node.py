@@ -134,15 +134,15 @@ class BodyControllerNode(Node):
             roll, pitch = attitude_from_quaternion(q.x, q.y, q.z, q.w)
             if not all(math.isfinite(v) for v in (g.x, g.y, g.z)):
                 raise RejectedInput('imu angular_velocity is not finite')
-            if not all(math.isfinite(v) for v in (a.x, a.y, a.z)):
+            accel = None if m.linear_acceleration_covariance[0] == -1.0 else np.array([a.x, a.y, a.z])  # -1: none
+            if accel is not None and not np.all(np.isfinite(accel)):
                 raise RejectedInput('imu linear_acceleration is not finite')
         except RejectedInput as exc:
             return self._reject(str(exc))
         if self.lockstep:
-            self.schedule.put_imu(stamp_ns(m.header.stamp), (roll, pitch, np.array([g.x, g.y, g.z]),
-                                                             np.array([a.x, a.y, a.z])))
+            self.schedule.put_imu(stamp_ns(m.header.stamp), (roll, pitch, np.array([g.x, g.y, g.z]), accel))
             return self._advance()
-        self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), np.array([a.x, a.y, a.z]), self.now())
+        self.attitude = (roll, pitch, np.array([g.x, g.y, g.z]), accel, self.now())
 
     def _on_joy(self, m: Joy) -> None:
         try:

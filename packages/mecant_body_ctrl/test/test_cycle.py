@@ -22,6 +22,12 @@ def test_an_implausible_attitude_is_refused_and_every_leg_holds():
     assert all(mode == MODE_IDLE for mode, _, _ in cycle.commands.values())
 
 
+def test_a_non_finite_specific_force_is_refused_and_every_leg_holds():
+    cycle = BodyController(P).cycle(1.0, legs(), (0.0, 0.0, np.zeros(3), np.array([np.nan, 0.0, 9.81])), Operator())
+    assert cycle.out is None and cycle.problem.startswith('input refused: the specific force')
+    assert all(mode == MODE_IDLE for mode, _, _ in cycle.commands.values())
+
+
 def test_a_wrongly_shaped_leg_state_is_a_bug_and_is_raised_not_held():
     with pytest.raises(Exception) as got:
         BodyController(P).cycle(1.0, legs(foot=np.zeros(2)), (0.0, 0.0, np.zeros(3)), Operator())
