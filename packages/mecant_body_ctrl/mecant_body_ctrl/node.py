@@ -1,6 +1,8 @@
 """Body controller node: ROS I/O around :class:`mecant_body_ctrl.controller.BodyController`.
 
-Subscribes ``leg_N/state`` (N = 1..6), ``imu`` and ``joy``; publishes
+Subscribes ``leg_N/state`` (N = 1..6), ``imu`` (orientation as roll and pitch, the gyro, and
+the accelerometer unless ``linear_acceleration_covariance[0]`` is -1, the message's "no such
+measurement") and ``joy``; publishes
 ``leg_N/command``, ``body/wrench_reference`` (WrenchStamped),
 ``body/distribution`` (ForceDistribution), ``body/state``,
 ``body/force_markers`` (MarkerArray) and ``/diagnostics``. Services
