@@ -87,10 +87,8 @@
       # Per-axis scale of force-domain parameters (gains, friction classes):
       # horizontal, vertical, rotary; vertical = 1 (the thesis tuned the vertical actuator, 5.4.1).
       axis_scale: [1.0, 1.0, 0.02]
-      # The rotaries carry the body's x force; their force loop's lag is in the velocity feedback's loop. At 0.01
-      # (their gains per N m doubled) that loop has PM 55 deg / GM 7.6 dB at 0 ms (0.02: 37 deg / 5.2 dB) and the
-      # walks slip less at 0 and 10 ms per hop, but at 20 ms walk_flat slips more (0.48/0.67/0.47 -> 0.72/0.41/0.77,
-      # seeds 0-2) and walk_hole tilts more: docs/CLOSED_LOOP.md, Margins
+      # The rotaries carry the body's x force: their force loop's lag is in the velocity feedback's loop
+      # (docs/CLOSED_LOOP.md, Margins).
       pi_p_gain: 3.80e-4            # [V/N] constant small P (5.3.2)
       # I-gain table over |force reference| (Fig. 52), written by scripts/tune_pi.py (Eq. 73)
       pi_table_force: [0.0, 1000.0, 3000.0, 6000.0, 12000.0, 20000.0]   # [N]
@@ -228,9 +226,8 @@
       sinkage_deadband: 0.03       # [m] ... less this: on walk_flat the estimate read up to 0.017 (attitude lag, load noise)
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       support_thrust_exponent: 2.0  # [-] ... its horizontal force as w**this of the ramp's share w (controller._ramp):
-                                  # thrust before weight. 1 -> 2 took walk_flat's max F_t/F_n at 10 ms per hop
-                                  # 0.49/0.49/0.48 -> 0.40/0.45/0.34 (seeds 0-2), the delay table's failing cells
-                                  # 10 -> 6 (docs/CLOSED_LOOP.md)
+                                  # thrust before weight. walk_flat's max F_t/F_n at 10 ms per hop, seeds 0-2:
+                                  # 0.28/0.28/0.24; with 1, 0.26/0.30/0.28 (docs/CLOSED_LOOP.md)
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
@@ -240,7 +237,7 @@
                                   # leg's thrust beyond its share (the legs' internal force). est.: 1e-3 went
                                   # unstable with the graph's message delays (28 deg of pitch)
       thrust_filter: 0.3          # [-] decomposed (6.2): weight of a new measured horizontal foot force in its filter
-      velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry of the supporting feet), motion/walk. est.
+      velocity_gain: 6000.0       # [N/(m/s)] body velocity feedback (odometry and accelerometer), motion/walk. est.
       velocity_integral_gain: 4000.0  # [N/m] ... plus the integral of its error, walk mode: the losses Eq. 21 does not meet (4.1.4).
                                   # est.: with the 1 223 kg body and the P gain, damping ratio 1.4
       velocity_integral_limit: 1000.0  # [N] clamp of that integral's force
