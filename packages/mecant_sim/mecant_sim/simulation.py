@@ -57,7 +57,7 @@ class ImuSample:
     roll: float            # inclinometer [rad] (damped, sees acceleration)
     pitch: float
     rate: np.ndarray       # rate gyro, body frame [rad/s]
-    specific_force: np.ndarray   # body frame [m/s^2]
+    specific_force: np.ndarray   # accelerometer, body frame [m/s^2]
 
 
 @dataclass(frozen=True)
