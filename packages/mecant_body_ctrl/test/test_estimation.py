@@ -86,3 +86,14 @@ def test_the_accelerometer_takes_the_lag_out_of_the_odometry_speed():
     alone = lag(False)
     assert alone == pytest.approx(np.linalg.norm(a) * DT * (1 / P['body_control.odometry_filter'] - 0.5), rel=0.05)
     assert lag(True) < 0.2 * alone
+
+
+def test_an_accelerometer_bias_leaves_a_speed_error_of_the_bias_times_the_filter_time_constant():
+    """Feet standing still, the accelerometer 0.1 m/s^2 off: the fused speed settles at b dt (1 - a) / a
+    (a the odometry filter's weight, 77 ms at 0.3 per 33 ms cycle), as docs/CLOSED_LOOP.md says."""
+    b, g, a = 0.1, P['machine.gravity'], P['body_control.odometry_filter']
+    est = Estimator(P)
+    for _ in range(200):
+        est.odometry({i: FEET[i - 1] for i in range(1, 7)}, DT, accel=np.array([b, 0.0, g]), attitude=(0.0, 0.0))
+    assert est.velocity[0] == pytest.approx(b * DT * (1 - a) / a, rel=1e-6)
+    assert DT * (1 - a) / a == pytest.approx(0.077, abs=0.001)
