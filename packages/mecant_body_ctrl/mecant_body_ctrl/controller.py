@@ -224,12 +224,12 @@ class BodyController:
         return lim
 
     # --- the cycle -------------------------------------------------------------
-    def cycle(self, t: float, legs: dict[int, LegInput], attitude: tuple[float, float, np.ndarray] | None,
-              op: Operator) -> Cycle:
+    def cycle(self, t: float, legs: dict[int, LegInput], attitude: tuple | None, op: Operator) -> Cycle:
         """One cycle as the graph runs it: :meth:`step` on fresh inputs, then every leg's command.
 
         A leg the cycle does not command (not supporting, swinging or searching) is told to
-        hold where it is (``MODE_IDLE``). Without a fresh attitude (``attitude`` None), without
+        hold where it is (``MODE_IDLE``). ``attitude``: the IMU sample, (roll, pitch, gyro, specific
+        force or None). Without a fresh one (``attitude`` None), without
         any leg state, or with an input :meth:`step` refuses (:class:`RejectedInput`), every leg holds.
         """
         idle = (MODE_IDLE, np.zeros(3), np.zeros(3))
@@ -239,7 +239,8 @@ class BodyController:
         if not legs:
             return Cycle(hold, problem='no leg state yet: legs hold')
         try:
-            out = self.step(t, legs, *attitude[:3], op, accel=attitude[3] if len(attitude) > 3 else None)
+            roll, pitch, gyro, accel = attitude
+            out = self.step(t, legs, roll, pitch, gyro, op, accel=accel)
         except RejectedInput as exc:
             return Cycle(hold, problem=f'input refused: {exc}; legs hold')
         commands = leg_commands(out, self.leg_mode, self.p['body_control.ground_search_force'])

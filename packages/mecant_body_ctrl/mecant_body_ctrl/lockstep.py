@@ -9,7 +9,7 @@ from .controller import LegInput, Operator
 
 __all__ = ['BodyLockstep']
 
-Attitude = tuple      # roll, pitch [rad], gyro [rad/s][, the IMU's specific force [m/s^2] or None]
+Attitude = tuple      # roll, pitch [rad], gyro [rad/s], the IMU's specific force [m/s^2] or None
 
 
 class BodyLockstep:

@@ -17,8 +17,9 @@ The ``velocity`` axis is the horizontal velocity feedback of motion and walk
 modes (:class:`mecant_body_ctrl.reference.VelocityFeedback`): the machine
 stands in motion mode with a zero velocity reference, the excitation is added
 to the feedback's force along the body's x axis, and the loop sees the
-odometry's velocity (the rate) and its integral (``y``, the distance the body
-has moved as the odometry measures it). Its loop runs with the P term
+estimated speed (:mod:`mecant_body_ctrl.estimation`: the odometry with the
+accelerometer; the rate) and its integral (``y``, the distance the body has
+moved as the estimate measures it). Its loop runs with the P term
 alone (motion mode); walk mode's integral is the "stiffness" of
 :func:`linear_loop` on the identified plant and the P gain its "damping".
 
