@@ -69,10 +69,12 @@ def test_four_legs_on_a_fork_stand_still_one_second_after_the_support_changed():
     assert altitude_spread({}, (3, 6), seconds=2.0, scenario='forklift', lift_at=0.3, after=1.3) <= 0.005
 
 
-@pytest.mark.parametrize('axis', ['altitude', 'pitch'])
-def test_on_six_legs_the_altitude_and_pitch_loops_have_their_margins(axis):
-    """The goal of >= 45 deg and >= 6 dB, as the loops run, around their crossovers."""
-    r = L.identify(P.load(), axis, freqs=(0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0))
+@pytest.mark.parametrize('axis, lifted', [('altitude', ()), ('pitch', ()), ('altitude', (3, 4))],
+                         ids=['altitude, six legs', 'pitch, six legs', 'altitude, four legs'])
+def test_the_altitude_and_pitch_loops_have_their_margins(axis, lifted):
+    """The goal of >= 45 deg and >= 6 dB, as the loops run, around their crossovers. On four legs
+    the rules' forces are what the phase margin hangs on (in proportion to the legs, 667 N, it is 41 deg)."""
+    r = L.identify(P.load(), axis, legs_lifted=lifted, freqs=(0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0))
     m = L.margins(r.f, r.loop)
     assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m
 
