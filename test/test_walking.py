@@ -128,8 +128,8 @@ def touchdown_speeds(feet) -> np.ndarray:
 
 def test_swinging_feet_meet_the_ground_slowly():
     """The swing servo (speed feedforward, transient pressure feedback, no speed-error damping) sets
-    walk_soft's feet down at 0.031 m/s on average, 0.064 at most. With 10 V/(rad/s) of damping the rotary
-    brakes at full valve where its rate-limited reference stops, and springs back off its oil: 0.14, 0.28."""
+    walk_soft's feet down at 0.033 m/s on average, 0.075 at most. With 10 V/(rad/s) of damping the rotary
+    brakes at full valve where its rate-limited reference stops, and springs back off its oil: 0.15, 0.30."""
     feet = []
     walk('support', 20.0, scenario='soft_path', speed=0.1, feet=feet)
     v = touchdown_speeds(feet)

@@ -203,8 +203,8 @@
       # friction"; in proportion, 667 N, the four-leg altitude loop has PM 41 deg and
       # support_release leaves its band by 37 mm at 20 ms per hop: docs/CLOSED_LOOP.md, Margins), the
       # brake a quarter of the acceleration ("braking forces need to be much smaller than
-      # accelerating forces"; at half of it the brake, 160 ms late, rang support_release's four
-      # legs at 1.7 Hz by 19 mm and cost the six-leg altitude loop 9 dB of gain margin).
+      # accelerating forces"; at half of it the brake, 160 ms late, costs the six-leg altitude
+      # loop 9 dB of gain margin).
       rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 250.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_5: [0.015, 833.0, 583.0, 125.0, 0.75, 0.04, 0.02, 208.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_4: [0.015, 333.0, 233.0, 50.0, 0.75, 0.04, 0.02, 83.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
