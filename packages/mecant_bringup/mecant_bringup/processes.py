@@ -91,7 +91,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     (None: no bag), hashes the truth and, with ``view`` (host, port), serves the live view.
     Returns (wall seconds, the driver's log, the truth digest). ``controllers_via``: see :func:`start_graph`."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
@@ -105,7 +105,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain)
     node = Node('run_driver', context=context, parameter_overrides=[Parameter('use_sim_time', value=True)])
-    ex = SingleThreadedExecutor(context=context)   # the EventsExecutor busy-spins under sim time
+    ex = EventsExecutor(context=context)
     ex.add_node(node)
     driver = RunDriver(node, run, P.load(overrides=overrides))
     digest = listen(node)

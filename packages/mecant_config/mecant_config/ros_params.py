@@ -80,14 +80,6 @@ def lockstep_qos(depth: int = 50):
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def make_executor(node: Node):
-    """EventsExecutor (cheaper per message) on wall time; the SingleThreadedExecutor under
-    ``use_sim_time``: rclpy's EventsExecutor spins at 100 % CPU while no /clock has arrived."""
-    if node.get_parameter('use_sim_time').value:
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
 
 
 def stop_on_signals() -> list[bool]:
@@ -112,12 +104,14 @@ def wants_help(argv: list[str]) -> bool:
 
 def run_nodes(make_nodes, argv: list[str], usage: str) -> int:
     """A console script's life: ``--help`` prints ``usage`` and returns at once; otherwise rclpy is
-    initialised with ``argv``, ``make_nodes()`` builds the nodes, and they are served until SIGINT or
-    SIGTERM, which stop the process within a second without a traceback."""
+    initialised with ``argv``, ``make_nodes()`` builds the nodes, and one EventsExecutor (its cost per
+    message is a third of the SingleThreadedExecutor's, ``scripts/bench_graph.py --mode processes``)
+    serves them until SIGINT or SIGTERM, which stop the process within a second without a traceback."""
     import sys
 
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
     if wants_help(argv):
         print(usage)
@@ -127,7 +121,7 @@ def run_nodes(make_nodes, argv: list[str], usage: str) -> int:
     nodes = []
     try:
         nodes = make_nodes()
-        executor = make_executor(nodes[0])
+        executor = EventsExecutor()
         for n in nodes:
             executor.add_node(n)
         while rclpy.ok() and not stopping[0]:
