@@ -1,5 +1,7 @@
 """Clean start and stop: every console script and script answers --help at once; nodes stop on
-SIGINT/SIGTERM within a second whatever their clock; each leg node is named after its leg."""
+SIGINT/SIGTERM within a second whatever their clock, and sleep while they wait for it; each leg node is
+named after its leg."""
+import os
 import pathlib
 import resource
 import shutil
@@ -115,3 +117,22 @@ def test_each_leg_node_is_named_after_its_leg(mecant_processes):
         node.destroy_node()
         rclpy.try_shutdown(context=ctx)
 
+
+
+def _cpu_seconds(pid: int) -> float:
+    """User + system CPU of process ``pid`` so far [s] (Linux /proc)."""
+    fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+@pytest.mark.skipif(not pathlib.Path('/proc/self/stat').exists(), reason='needs Linux /proc')
+def test_a_controller_waiting_for_its_clock_uses_no_cpu(mecant_processes):
+    """Under use_sim_time with no /clock yet, a controller process's executor sleeps: no busy spin."""
+    procs = {name: mecant_processes.start(name, [console(name), '--ros-args', '-p', 'use_sim_time:=true', *args])
+             for name, args in (('leg_controller', ['-p', 'leg_id:=4']), ('body_controller', []))}
+    wait_for_node(mecant_processes.domain_id, 'leg_4_controller')
+    wait_for_node(mecant_processes.domain_id, 'body_controller')
+    before = {name: _cpu_seconds(p.pid) for name, p in procs.items()}
+    time.sleep(2.0)
+    used = {name: _cpu_seconds(p.pid) - before[name] for name, p in procs.items()}
+    assert all(v < 0.4 for v in used.values()), f'CPU seconds in 2 s of waiting: {used}'
