@@ -165,7 +165,7 @@ class Machine:
 
     def _start_processes(self) -> None:
         import rclpy
-        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.experimental import EventsExecutor
         from rclpy.node import Node
         from .digest import listen
         from .driver import RunDriver
@@ -175,7 +175,7 @@ class Machine:
         self._context = rclpy.Context()
         rclpy.init(context=self._context, domain_id=self.domain_id)
         self.node = Node('machine_probe', context=self._context, parameter_overrides=sim_time_overrides())
-        self._executor = SingleThreadedExecutor(context=self._context)   # the EventsExecutor busy-spins on sim time
+        self._executor = EventsExecutor(context=self._context)
         self._executor.add_node(self.node)
         self.driver = RunDriver(self.node, self.run, self.params)
         self._digest = listen(self.node)
