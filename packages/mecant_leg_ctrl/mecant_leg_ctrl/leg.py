@@ -29,6 +29,7 @@ POSITION_CONTROL = (MODE_POSITION, MODE_SWING)                  # every actuator
 FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
 MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
 MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
+STROKE_TOLERANCE = np.array([0.01, 0.01, 0.05])   # [m, m, rad] a sensed position this far beyond its stroke is bad
 MIN_PRESSURE = -3.0e5      # [Pa] gauge: vacuum (-1 bar) plus sensor noise and ripple; below is a broken sensor
 
 
@@ -134,12 +135,16 @@ class LegController:
     # -- checks ---------------------------------------------------------------
     def check_reading(self, r: Reading) -> str | None:
         """Why a sensor reading is unusable (NaN or out of range), or None."""
+        p_max, x, p = 1.2 * self.max_pressure, np.asarray(r.position), np.concatenate((r.pa, r.pb))
+        if (np.all((self.lo - STROKE_TOLERANCE <= x) & (x <= self.hi + STROKE_TOLERANCE))
+                and np.all(np.abs(r.velocity) <= MAX_SPEED) and MIN_PRESSURE <= r.supply <= p_max
+                and np.all((MIN_PRESSURE <= p) & (p <= p_max))):
+            return None     # every value finite and in range (a NaN fails each comparison)
         for name, values in (('position', r.position), ('velocity', r.velocity), ('pressure_a', r.pa),
                              ('pressure_b', r.pb), ('supply_pressure', r.supply)):
             if (why := _bad(name, values)) is not None:
                 return why
-        tol = np.array([0.01, 0.01, 0.05])
-        out = (r.position < self.lo - tol) | (r.position > self.hi + tol)
+        out = (r.position < self.lo - STROKE_TOLERANCE) | (r.position > self.hi + STROKE_TOLERANCE)
         if out.any():
             k = int(np.argmax(out))
             return f'position[{k}] = {r.position[k]:.3f} outside the stroke [{self.lo[k]:.3f}, {self.hi[k]:.3f}]'

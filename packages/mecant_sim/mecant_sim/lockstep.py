@@ -19,6 +19,7 @@ class ValveLockstep:
         self.inbox = Inbox(Transport(p))
         self.applied = dict.fromkeys(range(1, 7), 0)
         self.waiting_for: tuple[str, int] | None = None
+        self._quiet_until = 0        # [ns] before this no newer command can act (see :meth:`due`)
 
     def put(self, leg: int, stamp: int, voltage) -> None:
         self.inbox.put('valve', leg, stamp, np.asarray(voltage, float))
@@ -26,15 +27,22 @@ class ValveLockstep:
     def due(self, t: int, give_up: bool = False) -> list[tuple[int, np.ndarray]] | None:
         """The commands to write at physics instant ``t`` [ns], or None while one that acts from
         ``t`` on has not arrived (``waiting_for`` says which leg's)."""
-        found = []
+        if t < self._quiet_until and not give_up:
+            return []
+        found, servo = [], self.grids['servo']
+        quiet = None
         for leg in range(1, 7):
-            ok, s, u = self.inbox.take('valve', leg, self.grids['servo'], t, give_up=give_up)
+            ok, s, u = self.inbox.take('valve', leg, servo, t, give_up=give_up)
             if not ok:
                 self.waiting_for = ('valve', leg)
                 return None
             if s is not None and s > self.applied[leg]:
                 found.append((leg, s, u))
+            # A command newer than s acts at the earliest one servo period and the hop's base delay later.
+            nxt = (servo.period if s is None else s + servo.period) + self.inbox.transport.base['valve']
+            quiet = nxt if quiet is None else min(quiet, nxt)
         self.waiting_for = None
+        self._quiet_until = quiet
         for leg, s, _ in found:
             self.applied[leg] = s
         return [(leg, u) for leg, _, u in found]
