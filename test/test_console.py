@@ -118,7 +118,6 @@ def test_each_leg_node_is_named_after_its_leg(mecant_processes):
         rclpy.try_shutdown(context=ctx)
 
 
-
 def _cpu_seconds(pid: int) -> float:
     """User + system CPU of process ``pid`` so far [s] (Linux /proc)."""
     fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()

@@ -80,8 +80,6 @@ def lockstep_qos(depth: int = 50):
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-
-
 def stop_on_signals() -> list[bool]:
     """SIGINT and SIGTERM set the returned flag (``flag[0]``) instead of interrupting whatever
     callback runs; a spin loop that checks it stops cleanly. Use with rclpy's own signal

@@ -135,7 +135,7 @@ class LegController:
     # -- checks ---------------------------------------------------------------
     def check_reading(self, r: Reading) -> str | None:
         """Why a sensor reading is unusable (NaN or out of range), or None."""
-        p_max, x, p = 1.2 * self.max_pressure, np.asarray(r.position), np.concatenate((r.pa, r.pb))
+        p_max, x, p = 1.2 * self.max_pressure, np.asarray(r.position), np.hstack((r.pa, r.pb))
         if (np.all((self.lo - STROKE_TOLERANCE <= x) & (x <= self.hi + STROKE_TOLERANCE))
                 and np.all(np.abs(r.velocity) <= MAX_SPEED) and MIN_PRESSURE <= r.supply <= p_max
                 and np.all((MIN_PRESSURE <= p) & (p <= p_max))):
