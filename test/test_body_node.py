@@ -4,12 +4,13 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from sensor_msgs.msg import Imu
+from visualization_msgs.msg import MarkerArray
 
 from mecant_bringup.testing import sim_time_overrides
 from mecant_body_ctrl.node import BodyControllerNode
 from mecant_config import kinematics as K
 from mecant_config import params
-from mecant_msgs.msg import LegCommand, LegState
+from mecant_msgs.msg import ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import SetAltitude, SetDistributionMethod
 
 P = params.load()
@@ -22,11 +23,13 @@ def rig(mecant_nodes):
     graph = mecant_nodes
     body = graph.add(BodyControllerNode(context=graph.context, parameter_overrides=sim_time_overrides()))
     io = graph.node('io')
-    got = {'cmd': {}, 'wrench': [], 'diag': []}
+    got = {'cmd': {}, 'wrench': [], 'diag': [], 'dist': [], 'markers': []}
     for i in range(1, 7):
         io.create_subscription(LegCommand, f'leg_{i}/command', lambda m, i=i: got['cmd'].__setitem__(i, m), 10)
     io.create_subscription(WrenchStamped, 'body/wrench_reference', got['wrench'].append, 10)
     io.create_subscription(DiagnosticArray, '/diagnostics', got['diag'].append, 10)
+    io.create_subscription(ForceDistribution, 'body/distribution', got['dist'].append, 10)
+    io.create_subscription(MarkerArray, 'body/force_markers', got['markers'].append, 10)
     pubs = {i: io.create_publisher(LegState, f'leg_{i}/state', 10) for i in range(1, 7)}
     imu = io.create_publisher(Imu, 'imu', 10)
 
@@ -66,6 +69,28 @@ def test_commands_carry_the_weight_and_wrench_is_published(rig):
     assert got['wrench'][-1].wrench.force.z == pytest.approx(1223 * 9.81, rel=0.02)
     values = {v.key: v.value for v in got['diag'][-1].status[0].values}
     assert values['sinkage_mm'] == '1: 0, 2: 0, 3: 0, 4: 0, 5: 0, 6: 0'   # feet standing still
+
+
+def test_force_markers_draw_each_supporting_foot_s_order_and_the_resultant(rig):
+    graph, body, io, got, feed = rig
+    run(graph, feed, 0.3)
+    run(graph, feed, 0.3, skip=(3,))          # leg 3 silent: five legs carry the body
+    assert got['markers'] and got['dist']
+    for markers in (got['markers'][2], got['markers'][-1]):
+        dist = next(d for d in reversed(got['dist']) if d.header.stamp == markers.markers[0].header.stamp)
+        arrows = {(m.ns, m.id): m for m in markers.markers}
+        assert set(arrows) == {('leg_forces', i) for i in dist.leg_ids} | {('resultant', 0)}
+        for i, f in zip(dist.leg_ids, dist.forces):
+            start, end = arrows['leg_forces', i].points
+            foot = FEET[i - 1]
+            assert [start.x, start.y, start.z] == pytest.approx(foot, abs=1e-9)
+            assert [end.x - start.x, end.y - start.y, end.z - start.z] == pytest.approx(
+                [f.x / 5000, f.y / 5000, f.z / 5000], abs=1e-9)        # 1 m per 5 kN
+        origin, tip = arrows['resultant', 0].points
+        a = dist.wrench_achieved.force
+        assert (origin.x, origin.y, origin.z) == (0.0, 0.0, 0.0)
+        assert [tip.x, tip.y, tip.z] == pytest.approx([a.x / 5000, a.y / 5000, a.z / 5000], abs=1e-9)
+    assert len(got['markers'][-1].markers) == 6 and len(got['markers'][2].markers) == 7
 
 
 def test_silent_leg_is_dropped_and_bad_leg_id_reported(rig):

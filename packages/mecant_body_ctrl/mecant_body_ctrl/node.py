@@ -42,6 +42,14 @@ PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'body_control.', 'distribution.',
             *LOCKSTEP_GRIDS)
 
 
+def _arrow(ns: str, i: int, scale, rgb) -> Marker:
+    """An opaque arrow marker with two points to fill in."""
+    m = Marker(ns=ns, id=i, type=Marker.ARROW, action=Marker.ADD, points=[Point(), Point()])
+    m.scale.x, m.scale.y, m.scale.z = scale
+    m.color.r, m.color.g, m.color.b, m.color.a = (*rgb, 1.0)
+    return m
+
+
 class BodyControllerNode(Node):
     """Thin node: messages, parameters and timers only."""
 
@@ -81,6 +89,8 @@ class BodyControllerNode(Node):
         self.dist_pub = self.create_publisher(ForceDistribution, 'body/distribution', 10)
         self.state_pub = self.create_publisher(BodyState, 'body/state', lockstep_qos() if self.lockstep else 10)
         self.marker_pub = self.create_publisher(MarkerArray, 'body/force_markers', 1)
+        self._arrows = {i: _arrow('leg_forces', i, (0.03, 0.06, 0.1), (1.0, 0.4, 0.0)) for i in range(1, 7)}
+        self._arrows[0] = _arrow('resultant', 0, (0.05, 0.1, 0.15), (0.0, 0.0, 1.0))
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_service(SetBodyMode, 'body/set_mode', self._srv_mode)
         self.create_service(SetDistributionMethod, 'body/set_distribution_method', self._srv_method)
@@ -281,25 +291,22 @@ class BodyControllerNode(Node):
                       deadman=self.operator.deadman)
         s.header = w.header
         self.state_pub.publish(s)
+        self.marker_pub.publish(self._force_markers(w.header, out))
+
+    def _force_markers(self, header, out) -> MarkerArray:
+        """An arrow per supporting foot along its force order and one from the origin along the
+        resultant, 1 m per 5 kN (the messages are made once and refilled: a Marker is costly to build)."""
+        ends = {i: (self.legs[i].foot, f) for i, f in out.forces.items()}
+        ends[0] = (np.zeros(3), out.achieved[:3])
         markers = MarkerArray()
-        for i, f in out.forces.items():
-            foot = self.legs[i].foot
-            m = Marker(ns='leg_forces', id=i, type=Marker.ARROW, action=Marker.ADD)
-            m.header = w.header
-            m.points = [Point(x=float(foot[0]), y=float(foot[1]), z=float(foot[2])),
-                        Point(x=float(foot[0] + f[0] / 5000), y=float(foot[1] + f[1] / 5000),
-                              z=float(foot[2] + f[2] / 5000))]     # 1 m per 5 kN
-            m.scale.x, m.scale.y, m.scale.z = 0.03, 0.06, 0.1
-            m.color.r, m.color.g, m.color.a = 1.0, 0.4, 1.0
+        for i, (start, f) in ends.items():
+            m = self._arrows[i]
+            m.header = header
+            p0, p1 = m.points
+            p0.x, p0.y, p0.z = (float(v) for v in start)
+            p1.x, p1.y, p1.z = (float(start[k] + f[k] / 5000) for k in range(3))
             markers.markers.append(m)
-        r = Marker(ns='resultant', id=0, type=Marker.ARROW, action=Marker.ADD)
-        r.header = w.header
-        a = out.achieved
-        r.points = [Point(), Point(x=float(a[0] / 5000), y=float(a[1] / 5000), z=float(a[2] / 5000))]
-        r.scale.x, r.scale.y, r.scale.z = 0.05, 0.1, 0.15
-        r.color.b, r.color.a = 1.0, 1.0
-        markers.markers.append(r)
-        self.marker_pub.publish(markers)
+        return markers
 
     def _diagnose(self, level, message, out, stamp) -> None:
         arr = DiagnosticArray()

@@ -24,7 +24,7 @@ from mecant_body_ctrl.errors import RejectedInput
 from mecant_body_ctrl.gait import SHIFT, smooth
 from mecant_body_ctrl.inputs import attitude_from_quaternion, leg_input, operator_from_joy
 from mecant_body_ctrl.lockstep import BodyLockstep
-from mecant_leg_ctrl.leg import MODE_SWING, Command, LegController, Reading, Status
+from mecant_leg_ctrl.leg import MODE_SWING, Command, LegController, Reading, Status, as_finite
 from mecant_leg_ctrl.lockstep import LegLockstep
 from mecant_config.timing import grids, to_ns, to_s
 from mecant_sim.lockstep import ValveLockstep
@@ -65,7 +65,7 @@ class SeriesLog:
 
     def leg(self, i: int, t: float, st: Status) -> None:
         """leg_N/state."""
-        self._legs[i].append((t, *(np.nan_to_num(v).copy() for v in (st.foot_force, st.joints, st.actuator_force,
+        self._legs[i].append((t, *(as_finite(v).copy() for v in (st.foot_force, st.joints, st.actuator_force,
                                                                       st.foot_position))))
 
     def body(self, t: float, cycle, altitude_ref: float, deadman: bool) -> None:
@@ -223,8 +223,8 @@ class OfflineMachine:
                 if self.series is not None:
                     self.series.leg(i, to_s(s), st)
                 try:
-                    state = leg_input(i, np.nan_to_num(st.foot_position), np.nan_to_num(st.joints), to_s(s),
-                                      st.contact, st.fault, np.nan_to_num(st.foot_force))
+                    state = leg_input(i, as_finite(st.foot_position), as_finite(st.joints), to_s(s),
+                                      st.contact, st.fault, as_finite(st.foot_force))
                 except RejectedInput:
                     state = None
                 self.body_schedule.put_leg(i, s, state)

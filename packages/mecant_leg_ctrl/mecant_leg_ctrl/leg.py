@@ -18,7 +18,7 @@ import numpy as np
 from mecant_config import kinematics as K
 from .force_control import estimate_force, make_controller, make_feedforward
 
-__all__ = ['LegController', 'Reading', 'Command', 'Status', 'MODE_IDLE', 'MODE_SUPPORT', 'MODE_DECOMPOSED',
+__all__ = ['LegController', 'Reading', 'Command', 'Status', 'as_finite', 'MODE_IDLE', 'MODE_SUPPORT', 'MODE_DECOMPOSED',
            'MODE_POSITION', 'MODE_SWING', 'FAULT_NONE', 'FAULT_STALE_SENSORS', 'FAULT_STALE_COMMAND', 'FAULT_BAD_INPUT',
            'FAULT_UNREACHABLE']
 
@@ -70,6 +70,13 @@ class Status:
     end_of_stroke_near: bool = False
     fault: int = FAULT_NONE
     reason: str = ''
+
+
+def as_finite(values) -> np.ndarray:
+    """``values`` with NaN as 0 and +-inf as the largest floats, as ``numpy.nan_to_num`` gives them
+    (a status field is NaN where the leg cannot tell), at the cost of one test when all are finite."""
+    a = np.asarray(values, float)
+    return a if np.isfinite(a).all() else np.nan_to_num(a)
 
 
 def _bad(name: str, values) -> str | None:

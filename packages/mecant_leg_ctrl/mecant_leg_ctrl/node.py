@@ -27,7 +27,7 @@ from std_msgs.msg import Header
 
 from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 
-from .leg import Command, LegController, Reading
+from .leg import Command, LegController, Reading, as_finite
 from .lockstep import LegLockstep
 from mecant_config.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
 from mecant_config.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
@@ -65,6 +65,9 @@ class LegControllerNode(Node):
         self.valve_pub = self.create_publisher(ValveCommand, f'leg_{n}/valve_command', reliable)
         self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._diag = DiagnosticArray(status=[DiagnosticStatus(     # filled in and published every cycle
+            name=f'mecant/leg_{self.leg_id}', hardware_id='mecant1',
+            values=[KeyValue(key='mode'), KeyValue(key='fault'), KeyValue(key='contact')])])
         self.create_timer(1.0, self._check_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.lockstep:
             self.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -159,10 +162,10 @@ class LegControllerNode(Node):
                                             header=self._header(stamp, f'leg_{self.leg_id}')))
         out = LegState(leg_id=self.leg_id, mode=st.mode, contact=st.contact, fault=st.fault,
                        end_of_stroke_near=st.end_of_stroke_near, saturated=[bool(s) for s in st.saturated],
-                       actuator_force=np.nan_to_num(st.actuator_force).tolist(),
-                       joint_position=np.nan_to_num(st.joints).tolist(), header=self._header(stamp, 'base_link'))
-        out.foot_position.x, out.foot_position.y, out.foot_position.z = np.nan_to_num(st.foot_position).tolist()
-        out.foot_force.x, out.foot_force.y, out.foot_force.z = np.nan_to_num(st.foot_force).tolist()
+                       actuator_force=as_finite(st.actuator_force).tolist(),
+                       joint_position=as_finite(st.joints).tolist(), header=self._header(stamp, 'base_link'))
+        out.foot_position.x, out.foot_position.y, out.foot_position.z = as_finite(st.foot_position).tolist()
+        out.foot_force.x, out.foot_force.y, out.foot_force.z = as_finite(st.foot_force).tolist()
         self.state_pub.publish(out)
         if st.reason == 'no command':     # expected until the body controller's first command
             self.get_logger().debug(st.reason, throttle_duration_sec=1.0)
@@ -180,12 +183,11 @@ class LegControllerNode(Node):
         if self.rejected:
             level, message = max(level, DiagnosticStatus.WARN), f'{message}; rejected: {self.rejected}'
             self.rejected = None
-        status = DiagnosticStatus(level=level, name=f'mecant/leg_{self.leg_id}', message=message,
-                                  hardware_id='mecant1', values=[
-                                      KeyValue(key='mode', value=str(st.mode)),
-                                      KeyValue(key='fault', value=str(st.fault)),
-                                      KeyValue(key='contact', value=str(st.contact))])
-        arr = DiagnosticArray(status=[status])
+        arr = self._diag
+        status = arr.status[0]
+        status.level, status.message = level, message
+        for kv, value in zip(status.values, (st.mode, st.fault, st.contact)):
+            kv.value = str(value)
         arr.header.stamp = stamp
         self.diag_pub.publish(arr)
 
