@@ -3,6 +3,7 @@
 
     python scripts/bench_graph.py [--seconds 10] [--scenario flat] [--mode both|one|processes] [--busy-core]
     python scripts/bench_graph.py --view [--seconds 10]
+    python scripts/bench_graph.py --hop
 
 The graph runs in lockstep as fast as it goes, in one process (the CPU of
 each node is the time spent in its callbacks) and with one OS process per
@@ -16,6 +17,10 @@ graph: its real-time factor without the bridge, with the bridge and no
 viewer, with a viewer (another process) of the layout's topics and with one
 of every channel (each twice, alternating, the better of the two), each
 against the first.
+
+``--hop``: the latency of one transport hop between two processes on this
+machine, half the round trip of a LegSensors message (the lockstep topics'
+QoS) through an echo process, 500 messages at 200 Hz.
 """
 from __future__ import annotations
 
@@ -188,6 +193,64 @@ def multi_process(args):
     return wall * args.seconds / max(sim_s, 1e-9), cpu, lat
 
 
+ECHO = """
+import sys, rclpy
+from rclpy.experimental import EventsExecutor
+from mecant_config.ros_params import lockstep_qos
+from mecant_msgs.msg import LegSensors
+rclpy.init(domain_id=int(sys.argv[1]))
+node = rclpy.create_node('hop_echo')
+pub = node.create_publisher(LegSensors, 'hop/back', lockstep_qos())
+node.create_subscription(LegSensors, 'hop/out', pub.publish, lockstep_qos())
+ex = EventsExecutor()
+ex.add_node(node)
+while rclpy.ok():
+    ex.spin_once(timeout_sec=0.1)
+"""
+
+
+def hop_latency(samples: int = 500, period: float = 0.005) -> np.ndarray:
+    """One hop between two processes [s]: half the round trip of a LegSensors message (the lockstep
+    topics' QoS) through an echo process, one message every ``period`` of wall time."""
+    import rclpy
+    from rclpy.experimental import EventsExecutor
+
+    from mecant_bringup.testing import lease_domain
+    from mecant_config.ros_params import lockstep_qos
+    from mecant_msgs.msg import LegSensors
+    lease = lease_domain()
+    echo = subprocess.Popen([sys.executable, '-c', ECHO, str(lease.domain_id)])
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=lease.domain_id)
+    node = rclpy.create_node('hop_probe', context=ctx)
+    ex = EventsExecutor(context=ctx)
+    ex.add_node(node)
+    sent: dict[int, float] = {}
+    trip: dict[int, float] = {}
+    node.create_subscription(LegSensors, 'hop/back', lambda m: trip.setdefault(
+        m.header.stamp.nanosec, time.perf_counter() - sent[m.header.stamp.nanosec]), lockstep_qos())
+    pub = node.create_publisher(LegSensors, 'hop/out', lockstep_qos())
+    try:
+        deadline = time.monotonic() + 30.0
+        while not (pub.get_subscription_count() and node.count_publishers('hop/back')) and time.monotonic() < deadline:
+            ex.spin_once(timeout_sec=0.05)
+        m = LegSensors(leg_id=1, position=[0.1, 0.2, 0.3])
+        for k in range(samples + 50):           # the first 50 warm the path up
+            m.header.stamp.nanosec = k
+            sent[k] = time.perf_counter()
+            pub.publish(m)
+            end = sent[k] + period
+            while time.perf_counter() < end:
+                ex.spin_once(timeout_sec=max(0.0, end - time.perf_counter()))
+    finally:
+        echo.kill()
+        echo.wait()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+        lease.release()
+    return np.array([trip[k] for k in range(50, samples + 50) if k in trip]) / 2.0
+
+
 def report(mode: str, seconds: float, wall: float, cpu: dict, lat: list) -> float:
     print(f'whole graph, {mode}: {seconds:g} s simulated in {wall:.2f} s wall')
     print('CPU per node [s of CPU per simulated second]:')
@@ -207,6 +270,7 @@ def main():
     ap.add_argument('--mode', choices=('both', 'one', 'processes'), default='both')
     ap.add_argument('--busy-core', action='store_true', help='keep one core busy meanwhile')
     ap.add_argument('--view', action='store_true', help='the live view\'s cost instead (in-process graph)')
+    ap.add_argument('--hop', action='store_true', help='the latency of one hop between two processes instead')
     args = ap.parse_args()
     if args.view:
         f = view_cost(args)
@@ -218,9 +282,14 @@ def main():
     hog = subprocess.Popen([sys.executable, '-c', 'while True: pass']) if args.busy_core else None
     factors = {}
     try:
-        if args.mode in ('both', 'one'):
+        if args.hop:
+            hop = hop_latency() * 1e3
+            print(f'one hop between two processes{" (one core busy)" if args.busy_core else ""}: median '
+                  f'{np.median(hop):.2f} ms, p95 {np.percentile(hop, 95):.2f} ms, max {hop.max():.2f} ms '
+                  f'(half the round trip of {len(hop)} LegSensors)')
+        elif args.mode in ('both', 'one'):
             factors['one process'] = report('one process', args.seconds, *in_process(args))
-        if args.mode in ('both', 'processes'):
+        if args.mode in ('both', 'processes') and not args.hop:
             wall, cpu, lat = multi_process(args)
             factors['one process per node'] = report('one process per node', args.seconds, wall, cpu, lat)
     finally:
