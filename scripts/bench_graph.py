@@ -282,16 +282,16 @@ def main():
     hog = subprocess.Popen([sys.executable, '-c', 'while True: pass']) if args.busy_core else None
     factors = {}
     try:
+        modes = () if args.hop else ('one', 'processes') if args.mode == 'both' else (args.mode,)
         if args.hop:
             hop = hop_latency() * 1e3
             print(f'one hop between two processes{" (one core busy)" if args.busy_core else ""}: median '
                   f'{np.median(hop):.2f} ms, p95 {np.percentile(hop, 95):.2f} ms, max {hop.max():.2f} ms '
                   f'(half the round trip of {len(hop)} LegSensors)')
-        elif args.mode in ('both', 'one'):
+        if 'one' in modes:
             factors['one process'] = report('one process', args.seconds, *in_process(args))
-        if args.mode in ('both', 'processes') and not args.hop:
-            wall, cpu, lat = multi_process(args)
-            factors['one process per node'] = report('one process per node', args.seconds, wall, cpu, lat)
+        if 'processes' in modes:
+            factors['one process per node'] = report('one process per node', args.seconds, *multi_process(args))
     finally:
         if hog is not None:
             hog.kill()
