@@ -82,6 +82,9 @@ class BodyOutput:
     search: list[int] = field(default_factory=list)   # healthy legs without contact: force-controlled down (5.3.5)
     swing: dict[int, np.ndarray] = field(default_factory=dict)   # legs held in the air: foot targets, body frame
     reference: np.ndarray = field(default_factory=lambda: np.zeros(6))   # velocity and rate references (ramped), body frame
+    # supporting feet: the velocity relative to the body that the altitude target's ramp to an operator's
+    # new reference asks of them, body frame (the legs' speed feedforward, LegCommand.velocity)
+    foot_velocity: dict[int, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass
@@ -89,7 +92,7 @@ class Cycle:
     """What one cycle sends: a command for every leg (1..6), the output it came from (None when
     the cycle held: ``problem`` says why)."""
 
-    commands: dict[int, tuple[int, np.ndarray, np.ndarray]]
+    commands: dict[int, tuple[int, np.ndarray, np.ndarray, np.ndarray]]   # mode, force, position, velocity
     out: BodyOutput | None = None
     problem: str | None = None
 
@@ -232,7 +235,7 @@ class BodyController:
         force or None). Without a fresh one (``attitude`` None), without
         any leg state, or with an input :meth:`step` refuses (:class:`RejectedInput`), every leg holds.
         """
-        idle = (MODE_IDLE, np.zeros(3), np.zeros(3))
+        idle = (MODE_IDLE, np.zeros(3), np.zeros(3), np.zeros(3))
         hold = {i: idle for i in range(1, 7)}
         if attitude is None:
             return Cycle(hold, problem='no fresh IMU: legs hold')
@@ -407,9 +410,11 @@ class BodyController:
         forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, carried, check)
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces, self._last_wrench = result, wrench
+        foot_v = -self.posture.target_rate * up   # the feet stay on the ground as the body moves along up
         return BodyOutput(result, wrench, D.resultant(feet, forces), feas, scale, support, alt, f_roll, f_pitch,
                           self.posture.states, time.perf_counter() - t0, messages=msgs + feas.messages,
-                          positions=self._places(), reference=np.r_[self._velocity, self._rate])
+                          positions=self._places(), reference=np.r_[self._velocity, self._rate],
+                          foot_velocity={i: foot_v for i in support})
 
     def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
         """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time, for

@@ -247,9 +247,10 @@ class BodyControllerNode(Node):
 
     def _cycle(self, t: float, legs, attitude, operator, stamp) -> None:
         cycle = self.core.cycle(t, legs, attitude, operator)
-        for i, (mode, f, pos) in cycle.commands.items():
+        for i, (mode, f, pos, v) in cycle.commands.items():
             cmd = LegCommand(leg_id=i, mode=mode, force=Vector3(x=float(f[0]), y=float(f[1]), z=float(f[2])),
-                             position=Point(x=float(pos[0]), y=float(pos[1]), z=float(pos[2])))
+                             position=Point(x=float(pos[0]), y=float(pos[1]), z=float(pos[2])),
+                             velocity=Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2])))
             cmd.header.stamp, cmd.header.frame_id = stamp, 'base_link'
             self.cmd_pubs[i].publish(cmd)
         out = cycle.out

@@ -7,7 +7,9 @@ a stiffness on the error and a rate damping act every body cycle (the rules
 alone limit-cycle on this machine, docs/CLOSED_LOOP.md). The altitude is
 over the supporting feet, so a new support set moves it at once: its rates
 restart then, and the spring's target ramps from where the body is towards
-the reference at ``max_speed[z]``.
+the reference at ``max_speed[z]``. While it ramps to a reference the operator
+moved, its rate (:attr:`Posture.target_rate`) is the speed the supporting legs
+are asked to move at (their valves' feedforward).
 """
 from __future__ import annotations
 
@@ -33,6 +35,9 @@ class Posture:
         self._alt_prev: float | None = None      # altitude of the last cycle
         self._alt_rate = 0.0                     # its filtered rate
         self._alt_target: float | None = None    # the spring's target, ramping to the reference
+        self.target_rate = 0.0                   # its rate towards an operator's new reference [m/s]
+        self._asked: float | None = None         # the operator's reference last seen
+        self._commanded = False                  # the target ramps to a reference the operator moved
         self._support: list[int] = []
         self.states: tuple[int, int, int] = (0, 0, 0)
 
@@ -59,6 +64,9 @@ class Posture:
         if support != self._support:
             self._support = support
             self._alt_target = self._alt_prev = self._last_alt = altitude
+            self._commanded = False
+        if altitude_ref != self._asked:
+            self._commanded, self._asked = self._asked is not None, altitude_ref
         rules = self.rule_set(len(support))
         if self._next_rule is None or t >= self._next_rule - 1e-9:
             rp = self.p[bc + 'rule_period']
@@ -74,7 +82,11 @@ class Posture:
             self._alt_rate += RATE_FILTER * ((altitude - self._alt_prev) / dt - self._alt_rate)
         self._alt_prev = altitude
         vz = self.p[bc + 'max_speed'][2] * dt   # an operator's step becomes a ramp the legs can follow
-        self._alt_target += float(np.clip(altitude_ref - self._alt_target, -vz, vz))
+        move = float(np.clip(altitude_ref - self._alt_target, -vz, vz))
+        self._alt_target += move
+        # A motion the operator asked, the legs' speed feedforward; the ramp back from a new support
+        # set's altitude is not: that altitude jumped with the feet it is measured over, not the body.
+        self.target_rate = move / dt if self._commanded else 0.0
         corr = np.zeros(6)
         corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - altitude)
                     - self.p[bc + 'altitude_damping'] * self._alt_rate) * up

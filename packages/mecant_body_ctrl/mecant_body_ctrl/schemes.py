@@ -98,30 +98,33 @@ class FootPlaces:
         return out
 
 
-def leg_commands(out, leg_mode: str, search_force: float) -> dict[int, tuple[int, np.ndarray, np.ndarray]]:
-    """What to send each leg: {leg: (LegCommand mode, force, position)}, body frame.
+def leg_commands(out, leg_mode: str, search_force: float) -> dict[int, tuple[int, np.ndarray, np.ndarray, np.ndarray]]:
+    """What to send each leg: {leg: (LegCommand mode, force, position, velocity)}, body frame.
 
     Supporting legs follow their force (``support``), their vertical force
     and horizontal position (``decomposed``, 6.2; while being loaded, their
     vertical force with no horizontal force: :meth:`FootPlaces.targets`)
     or their position alone (``position``, the baseline); legs in the air follow their swing target
     (``MODE_SWING``: position control that sheds thrust as the foot touches down);
-    legs searching for the ground go down under ``search_force``.
+    legs searching for the ground go down under ``search_force``. Force-controlled
+    supporting legs get the foot velocity the body's altitude target asks
+    (``out.foot_velocity``), their valves' speed feedforward; the others none.
     """
     zero = np.zeros(3)
     cmds = {}
     for i, f in out.forces.items():
         f = np.asarray(f, float)
+        v = np.asarray(out.foot_velocity.get(i, zero), float)
         if leg_mode == 'decomposed' and i in out.positions:
-            cmds[i] = (MODE_DECOMPOSED, f, out.positions[i])
+            cmds[i] = (MODE_DECOMPOSED, f, out.positions[i], v)
         elif leg_mode == 'position' and i in out.positions:
-            cmds[i] = (MODE_POSITION, f, out.positions[i])
+            cmds[i] = (MODE_POSITION, f, out.positions[i], zero)
         elif leg_mode == 'decomposed':
-            cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, f[2]]), zero)
+            cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, f[2]]), zero, v)
         else:
-            cmds[i] = (MODE_SUPPORT, f, zero)
+            cmds[i] = (MODE_SUPPORT, f, zero, v)
     for i, target in out.swing.items():
-        cmds[i] = (MODE_SWING, zero, np.asarray(target, float))
+        cmds[i] = (MODE_SWING, zero, np.asarray(target, float), zero)
     for i in out.search:
-        cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero)
+        cmds[i] = (MODE_SUPPORT, np.array([0.0, 0.0, search_force]), zero, zero)
     return cmds

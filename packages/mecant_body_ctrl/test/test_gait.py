@@ -194,7 +194,7 @@ def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_
         legs = legs_at(CENTRES, t)
         legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t, force=np.array([150.0, -80.0, landing_force]))
         out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
-        mode, force, _ = leg_commands(out, c.leg_mode, 500.0)[3]
+        mode, force, _, _ = leg_commands(out, c.leg_mode, 500.0)[3]
         assert mode == MODE_SUPPORT and force[:2] == pytest.approx([0.0, 0.0]) and force[2] > 0.0
         assert leg_commands(out, c.leg_mode, 500.0)[1][0] == MODE_DECOMPOSED
     while t < landed + 1.5 * ramp:
@@ -202,7 +202,7 @@ def test_a_decomposed_leg_is_loaded_without_horizontal_force_and_held_where_its_
         legs = legs_at(CENTRES, t)
         legs[3] = LegInput(foot.copy(), np.array([0.3, 0.3, 0.0]), t)
         out = c.step(t, legs, 0.0, 0.0, np.zeros(3), Operator())
-    mode, force, place = leg_commands(out, c.leg_mode, 500.0)[3]
+    mode, force, place, _ = leg_commands(out, c.leg_mode, 500.0)[3]
     assert mode == MODE_DECOMPOSED                   # where the foot came to rest, 24 mm from where it landed
     assert np.linalg.norm(place[:2] - foot[:2]) < 5e-3 < np.linalg.norm(place[:2] - CENTRES[2][:2]) - 0.015
 

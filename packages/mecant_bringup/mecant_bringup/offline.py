@@ -74,7 +74,7 @@ class SeriesLog:
         self._body.append((t, altitude_ref, deadman, list(out.support) if out is not None else []))
         if out is not None:
             self._wrench.append((t, np.asarray(out.wrench, float).copy()))
-        for i, (_, force, _) in cycle.commands.items():
+        for i, (_, force, _, _) in cycle.commands.items():
             self._cmds[i].append((t, np.array(force, float)))
 
     def series(self, until: float = float('inf')) -> Series:
@@ -242,9 +242,9 @@ class OfflineMachine:
                 self.out = cycle.out
             if self.series is not None:
                 self.series.body(to_s(b), cycle, self.body.altitude_ref, bool(op is not None and op.deadman))
-            for i, (mode, force, position) in cycle.commands.items():
+            for i, (mode, force, position, velocity) in cycle.commands.items():
                 self.schedules[i - 1].put_command(b, Command(to_s(b), i, int(mode), np.array(force, float),
-                                                             np.array(position, float)))
+                                                             np.array(position, float), np.array(velocity, float)))
             done += 1
         return done
 

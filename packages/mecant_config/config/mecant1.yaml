@@ -144,6 +144,10 @@
                                            # soft (its feedforward moves it): a leg on the rotary's oil spring rings at ~1 Hz
       position_feedforward: [0.0, 0.0, 3.5]   # [V/(m/s), V/(m/s), V/(rad/s)] position loops (position mode, decomposed): voltage per
                                            # reference speed, about the inverse of the unloaded speed (rotary 1.64 rad/s at 5 V)
+      support_feedforward: [0.0, 8.9, 0.0]  # [V/(m/s), V/(m/s), V/(rad/s)] force-controlled actuators: voltage per actuator speed
+                                           # the commanded foot velocity asks (LegCommand.velocity: the altitude target's ramp).
+                                           # The loaded vertical valve's inverse speed, k_f sqrt(200 bar) / area_a = 0.11 m/s per V:
+                                           # the PI then makes force, not the motion (force rate K_fm (u - v/g), Eq. 70 on a moving leg)
       swing_pressure_feedback: [0.0, 0.0, 0.015]  # [V/N, V/N, V/(N m)] position mode: transient pressure feedback (actuator force
                                            # minus its low-pass), the classic damping of a valve-driven inertia on oil. est.:
                                            # in a gain scan it about halved the foot's speed 0.1-0.4 s after a transfer

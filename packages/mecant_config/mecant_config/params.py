@@ -141,6 +141,8 @@ SCHEMA: dict[str, Spec] = {
                                     0.0, 1e4),
     'leg_control.position_feedforward': _l('reference-speed feedforward of the position loops [V/(m/s), V/(m/s), V/(rad/s)]',
                                            3, 0.0, 1e3),
+    'leg_control.support_feedforward': _l('force-controlled actuators: voltage per actuator speed the commanded foot '
+                                          'velocity asks [V/(m/s), V/(m/s), V/(rad/s)]', 3, 0.0, 1e3),
     'leg_control.swing_pressure_feedback': _l('transient actuator-force feedback in position mode [V/N, V/N, V/(N m)]',
                                               3, 0.0, 1.0),
     'leg_control.hold_pressure_feedback': _l('transient actuator-force feedback of a leg holding its joints (IDLE, '

@@ -28,7 +28,7 @@ POSITION_MODES = (MODE_DECOMPOSED, MODE_POSITION, MODE_SWING)   # the command's 
 POSITION_CONTROL = (MODE_POSITION, MODE_SWING)                  # every actuator on the position loop
 FAULT_NONE, FAULT_STALE_SENSORS, FAULT_STALE_COMMAND, FAULT_BAD_INPUT, FAULT_UNREACHABLE = 0, 1, 2, 3, 4
 MAX_FOOT_FORCE = 1.0e5     # [N] a commanded foot force above this is a bad command
-MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed above this is a bad reading
+MAX_SPEED = 5.0            # [m/s, rad/s] a sensed actuator speed (or a commanded foot speed) above this is bad
 STROKE_TOLERANCE = np.array([0.01, 0.01, 0.05])   # [m, m, rad] a sensed position this far beyond its stroke is bad
 MIN_PRESSURE = -3.0e5      # [Pa] gauge: vacuum (-1 bar) plus sensor noise and ripple; below is a broken sensor
 
@@ -47,13 +47,14 @@ class Reading:
 
 @dataclass(frozen=True)
 class Command:
-    """LegCommand as numbers: force and position in the body frame."""
+    """LegCommand as numbers: force, position and foot velocity in the body frame."""
 
     stamp: float
     leg_id: int
     mode: int
     force: np.ndarray = field(default_factory=lambda: np.zeros(3))
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
 @dataclass
@@ -113,6 +114,7 @@ class LegController:
         self.kv = np.asarray(p['leg_control.position_damping'], float)
         self.kv_swing = np.asarray(p['leg_control.swing_damping'], float)
         self.kff = np.asarray(p['leg_control.position_feedforward'], float)
+        self.kff_support = np.asarray(p['leg_control.support_feedforward'], float)
         self.kp_swing = np.asarray(p['leg_control.swing_pressure_feedback'], float)
         self.kp_hold = np.asarray(p['leg_control.hold_pressure_feedback'], float)
         self.tp_swing = p['leg_control.swing_pressure_time']
@@ -169,11 +171,13 @@ class LegController:
             return f'leg_id: command for leg {c.leg_id} sent to leg {self.leg_id}'
         if c.mode not in (MODE_IDLE, MODE_SUPPORT, *POSITION_MODES):
             return f'mode: {c.mode} is not a LegCommand.MODE_*'
-        for name, values in (('force', c.force), ('position', c.position)):
+        for name, values in (('force', c.force), ('position', c.position), ('velocity', c.velocity)):
             if (why := _bad(name, values)) is not None:
                 return why
         if np.linalg.norm(c.force) > MAX_FOOT_FORCE:
             return f'force: |{c.force.tolist()}| N beyond {MAX_FOOT_FORCE:g} N'
+        if np.linalg.norm(c.velocity) > MAX_SPEED:
+            return f'velocity: |{c.velocity.tolist()}| m/s beyond {MAX_SPEED:g} m/s'
         return None
 
     # -- servo ----------------------------------------------------------------
@@ -212,6 +216,17 @@ class LegController:
         self._goal, self.target = goal.copy(), self.target + step
         rate = step / self.dt
         return gain * (self.target - joints) + damping * (rate - np.asarray(velocity, float)) + feedforward * rate
+
+    def speed_feedforward(self, joints, command: Command) -> np.ndarray:
+        """The voltages that move the force-controlled actuators at the speed the commanded foot
+        velocity asks (the joint speeds J⁻¹ v, Eq. 15). Eq. 70 integrates a standing leg's voltage
+        into force; on a moving leg part of the valve's flow makes the motion (force rate
+        K_fm (u − v/g), g the loaded valve's speed per volt), so without this term the PI needs a
+        force error to keep pace with the body. ``support_feedforward`` is 1/g per actuator.
+        Zero where the command asks no motion."""
+        if not command.velocity.any():
+            return np.zeros(3)
+        return self.kff_support * np.linalg.solve(K.jacobian(joints, self.geo), command.velocity)
 
     def _force_change(self, est) -> np.ndarray:
         """Actuator force minus its low-pass (``swing_pressure_time``): the transient of the pressure
@@ -324,7 +339,7 @@ class LegController:
         ref = K.actuator_forces(joints, command.force, self.geo)
         if self.use_feedforward:
             ref = self.feedforward.update(now, ref, reading.velocity)
-        u = self.controller.update(ref, est, joints, self.nominal, self.dt)
+        u = self.controller.update(ref, est, joints, self.nominal, self.dt) + self.speed_feedforward(joints, command)
         status.saturated |= self.controller.saturated
         if self.mode == MODE_DECOMPOSED:   # 6.2: vertical force, horizontal (radial, rotary) position
             pos = self.position_loop(joints, goal, self.kx, self.kv, reading.velocity, self.kff)

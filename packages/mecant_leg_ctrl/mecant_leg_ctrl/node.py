@@ -123,7 +123,8 @@ class LegControllerNode(Node):
             if why is not None:
                 return self._reject(f'command refused: {why}')
         c = Command(to_s(t), int(m.leg_id), int(m.mode), np.array([m.force.x, m.force.y, m.force.z]),
-                    np.array([m.position.x, m.position.y, m.position.z]))
+                    np.array([m.position.x, m.position.y, m.position.z]),
+                    np.array([m.velocity.x, m.velocity.y, m.velocity.z]))
         if self.lockstep:
             self.schedule.put_command(t, c)
             return self._advance()

@@ -85,6 +85,10 @@ def test_stale_sensors_close_the_valves_then_recover(leg):
     (support(0.0, leg_id=2), L.FAULT_BAD_INPUT, 'leg_id'),
     (support(0.0, (np.nan, 0, 1000)), L.FAULT_BAD_INPUT, 'force'),
     (support(0.0, (0, 0, 1e6)), L.FAULT_BAD_INPUT, 'force'),
+    (L.Command(0.0, 1, L.MODE_SUPPORT, np.array([0, 0, 2000.0]), velocity=np.array([0, np.inf, 0])),
+     L.FAULT_BAD_INPUT, 'velocity'),
+    (L.Command(0.0, 1, L.MODE_SUPPORT, np.array([0, 0, 2000.0]), velocity=np.array([0, 0, -9.0])),
+     L.FAULT_BAD_INPUT, 'velocity'),
     (L.Command(0.0, 1, 9), L.FAULT_BAD_INPUT, 'mode'),
     (L.Command(0.0, 1, L.MODE_POSITION, position=np.array([0.7, 5.0, -0.6])), L.FAULT_UNREACHABLE, 's_r'),
     (None, L.FAULT_STALE_COMMAND, 'no command'),
@@ -150,6 +154,23 @@ def test_decomposed_mode_force_controls_vertical_and_positions_horizontal(leg):
     u, st = leg.step(0.0, reading(0.0, joints=q), cmd)
     assert st.mode == L.MODE_DECOMPOSED
     assert u[0] > 0 and u[1] > 0 and u[2] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_commanded_foot_velocity_moves_the_force_controlled_actuators_at_its_joint_speeds():
+    """The same force error with and without a foot velocity: the voltages differ by
+    support_feedforward x J^-1 v, in support mode and on decomposed mode's vertical alone."""
+    q, v = np.array([0.15, 0.1, np.pi / 2]), np.array([0.0, 0.0, -0.05])     # the body rises at 5 cm/s
+    goal = L.LegController(P, 1).hip + K.forward(q)
+    speed = np.linalg.solve(K.jacobian(q), v)
+    for mode in (L.MODE_SUPPORT, L.MODE_DECOMPOSED):
+        still, moving = L.LegController(P, 1), L.LegController(P, 1)
+        u0, _ = still.step(0.0, reading(0.0, joints=q), L.Command(0.0, 1, mode, np.array([0, 0, 600.0]), goal))
+        u1, st = moving.step(0.0, reading(0.0, joints=q),
+                             L.Command(0.0, 1, mode, np.array([0, 0, 600.0]), goal, velocity=v))
+        assert st.fault == L.FAULT_NONE
+        assert u1[1] - u0[1] == pytest.approx(P['leg_control.support_feedforward'][1] * speed[1])
+        assert u1[1] > u0[1]            # the piston extends (k_v < 0: the foot goes down)
+        assert u1[[0, 2]] == pytest.approx(u0[[0, 2]])
 
 
 def test_switch_to_support_is_bumpless(leg):

@@ -12,3 +12,5 @@ uint8 leg_id                    # 1 ... 6; a command for another leg is rejected
 uint8 mode                      # one of MODE_*
 geometry_msgs/Vector3 force     # force of the ground on the foot, body frame [N] (support modes)
 geometry_msgs/Point position    # foot position target, body frame [m] (position modes)
+geometry_msgs/Vector3 velocity  # foot velocity relative to the body that the body's motion asks, body frame [m/s]
+                                # (force-controlled actuators: the valves' speed feedforward; 0 for none)
