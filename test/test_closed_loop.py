@@ -77,3 +77,17 @@ def test_altitude_attitude_recovers_five_degrees_and_follows_the_altitude_steps(
     """The Figs. 80-83 run: every check met."""
     failures = _altitude_attitude_failures(tmp_path)
     assert not failures, failures
+
+
+def test_at_20_ms_per_hop_the_legs_carry_the_force_order_of_the_altitude_steps():
+    """Offline, every hop 20 ms late: the legs' estimated forces sum to within 10 % of the order
+    (95 % of samples) through the altitude steps and couples, because the supporting legs move at the
+    speed the altitude ramp asks (their valves' feedforward) instead of needing a force error for it;
+    without that feedforward the same run misses (0.124 of the order)."""
+    from mecant_bringup.offline import play
+    from mecant_config.timing import delays
+    run = load_run('altitude_attitude')
+    for feedforward, ok in ((P['leg_control.support_feedforward'], True), ([0.0, 0.0, 0.0], False)):
+        overrides = {**delays(0.02), 'leg_control.support_feedforward': feedforward}
+        result = A.force_sum(play(run, run.duration, overrides=overrides, series=True)[1], run.settle)['force_sum']
+        assert result[2] == ok, result[3]
