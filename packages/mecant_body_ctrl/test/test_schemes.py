@@ -44,12 +44,19 @@ def test_the_position_baseline_holds_every_foot_at_the_altitude_reference():
 def test_each_leg_gets_the_command_of_its_scheme_and_role():
     out = BodyOutput({1: np.array([100.0, 50.0, 8000.0]), 2: np.array([0.0, 0.0, 8000.0])}, np.zeros(6), np.zeros(6),
                      Feasibility(), 1.0, [1, 2], 0.61, 0.0, 0.0, (0, 0, 0), 0.0,
-                     positions={1: CENTRES[0]}, search=[3], swing={4: CENTRES[3] + [0.0, 0.0, 0.2]})
+                     positions={1: CENTRES[0]}, search=[3], swing={4: CENTRES[3] + [0.0, 0.0, 0.2]},
+                     foot_velocity={1: np.array([0.0, 0.0, -0.1]), 2: np.array([0.0, 0.0, -0.1])})
     full = leg_commands(out, 'support', 500.0)
     assert full[1][0] == MODE_SUPPORT and full[1][1] == pytest.approx([100.0, 50.0, 8000.0])
     dec = leg_commands(out, 'decomposed', 500.0)
     assert dec[1][0] == MODE_DECOMPOSED and dec[1][2] == pytest.approx(CENTRES[0])
     assert dec[2][0] == MODE_SUPPORT and dec[2][1] == pytest.approx([0.0, 0.0, 8000.0])   # no place: vertical only
-    assert leg_commands(out, 'position', 500.0)[1][0] == MODE_POSITION
-    assert full[3] == (MODE_SUPPORT, pytest.approx([0.0, 0.0, 500.0]), pytest.approx(np.zeros(3)))   # searching down
+    position = leg_commands(out, 'position', 500.0)
+    assert position[1][0] == MODE_POSITION
+    assert full[3] == (MODE_SUPPORT, pytest.approx([0.0, 0.0, 500.0]), pytest.approx(np.zeros(3)),
+                       pytest.approx(np.zeros(3)))   # searching down, asked no speed
     assert full[4][0] == MODE_SWING and 5 not in full
+    # the foot velocity goes to force-controlled supporting legs only
+    assert full[1][3] == pytest.approx([0.0, 0.0, -0.1]) and dec[1][3] == pytest.approx([0.0, 0.0, -0.1])
+    assert dec[2][3] == pytest.approx([0.0, 0.0, -0.1])
+    assert position[1][3] == pytest.approx(np.zeros(3)) and full[4][3] == pytest.approx(np.zeros(3))
