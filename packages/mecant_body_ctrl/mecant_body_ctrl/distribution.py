@@ -25,12 +25,9 @@ from .errors import DegenerateSupport, InfeasibleDistribution
 
 __all__ = ['pseudoinverse', 'two_phase', 'qp', 'equilibrium_matrix', 'resultant', 'plane_rotation',
            'terrain_normal_from_feet', 'QPDistributor', 'PLANES', 'check_inputs', 'vertical_with_thrust',
-           'phase_sums', 'horizontal_phase', 'vertical_phase', 'FORCE_TOLERANCE']
+           'phase_sums', 'horizontal_phase', 'vertical_phase']
 
 PLANES = ('body', 'terrain', 'force_normal')
-#: [N] a force this close to a bound (minimum normal force, friction pyramid, actuator limit) is on it:
-#: the QP's check tolerance, which its solver's accuracy needs, and the feasibility check's.
-FORCE_TOLERANCE = 1.0
 
 
 def check_inputs(feet, wrench, area: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -254,7 +251,7 @@ class QPDistributor:
     """
 
     def __init__(self, mu: float = 0.5, min_normal: float = 200.0, w_tangential: float = 10.0,
-                 eps: float = 1e-7, tolerance: float = FORCE_TOLERANCE):
+                 eps: float = 1e-7, tolerance: float = 1.0):
         if not (0 < mu <= 5):
             raise ValueError(f'mu must be in (0, 5], got {mu}')
         if min_normal < 0:

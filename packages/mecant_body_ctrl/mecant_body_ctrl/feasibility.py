@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from .distribution import FORCE_TOLERANCE, plane_rotation, terrain_normal_from_feet
+from .distribution import plane_rotation, terrain_normal_from_feet
 
 __all__ = ['Feasibility', 'assess', 'stability_margin', 'support_centre', 'feasible_distribution',
            'SCALE_STEPS']
@@ -79,8 +79,7 @@ def support_centre(feet) -> np.ndarray:
 
 def assess(feet, forces, *, mu: float, min_normal: float, terrain_normal=None, cg_xy=(0.0, 0.0),
            min_margin: float = 0.1, actuator_forces=None, actuator_limits=None) -> Feasibility:
-    """Check one distribution. Normals and tangents are taken in the terrain frame; a force within
-    ``FORCE_TOLERANCE`` of a bound is on it (a QP solution at its bounds passes, as the QP's own check)."""
+    """Check one distribution. Normals and tangents are taken in the terrain frame."""
     feet = np.asarray(feet, float)
     forces = np.asarray(forces, float)
     normal = terrain_normal_from_feet(feet) if terrain_normal is None else np.asarray(terrain_normal, float)
@@ -89,16 +88,16 @@ def assess(feet, forces, *, mu: float, min_normal: float, terrain_normal=None, c
     ft = np.hypot(local[:, 0], local[:, 1])
     out = Feasibility()
     out.max_ratio = float(np.max(np.where(fn > 1e-9, ft / np.maximum(fn, 1e-9), np.inf)))
-    if np.any(fn < min_normal - FORCE_TOLERANCE):
+    if np.any(fn < min_normal):
         out.upward_force = True
         out.messages.append(f'normal force {fn.min():.0f} N below {min_normal:.0f} N')
-    if np.any(ft > mu * fn + FORCE_TOLERANCE):
+    if out.max_ratio > mu:
         out.friction_exceeded = True
         out.messages.append(f'tangential/normal {out.max_ratio:.2f} above mu {mu:.2f}')
     if actuator_forces is not None:
         tau = np.asarray(actuator_forces, float)
         lim = np.asarray(actuator_limits, float)
-        if np.any(tau < lim[..., 0] - FORCE_TOLERANCE) or np.any(tau > lim[..., 1] + FORCE_TOLERANCE):
+        if np.any(tau < lim[..., 0]) or np.any(tau > lim[..., 1]):
             out.actuator_limit = True
             out.messages.append('actuator force beyond its limit')
     out.stability_margin = stability_margin(feet, cg_xy)

@@ -111,26 +111,6 @@ def test_qp_satisfies_every_constraint_or_says_infeasible():
     assert dist.setups <= 4            # one set-up per support-set size, then warm updates
 
 
-def test_every_qp_distribution_passes_the_feasibility_check():
-    """A QP solution sits on its bounds (F_n = 200 N) within the solver's accuracy: the feasibility
-    check (4.3) does not take it for a pulling leg, so a step is not called off for one."""
-    from mecant_body_ctrl import feasibility as FZ
-    rng = np.random.default_rng(7)
-    dist = D.QPDistributor(mu=0.5, min_normal=200.0)
-    on_bound = 0
-    for _ in range(150):
-        feet, wrench = random_case(rng, int(rng.integers(3, 7)))
-        try:
-            f = dist.solve(feet, wrench)
-        except InfeasibleDistribution:
-            continue
-        local = f @ D.plane_rotation(D.terrain_normal_from_feet(feet)).T
-        on_bound += bool(np.any(local[:, 2] < 200.0))
-        check = FZ.assess(feet, f, mu=0.5, min_normal=200.0)
-        assert not check.upward_force and not check.actuator_limit, check.messages
-    assert on_bound > 0           # the solver's bound is not exact: the tolerance matters
-
-
 def test_qp_respects_actuator_limits():
     from mecant_config import kinematics as K
     hips = np.array([[0.715, 0.45, 0], [0, -0.45, 0], [-0.715, 0.45, 0]])

@@ -4,7 +4,8 @@
 read potentiometers and chamber pressures, estimate the actuator forces
 (Eq. 72), turn the commanded foot force into actuator forces (J^T, Eq.
 12-16), add the friction feedforward (5.4) and run the force controller of
-5.3; or, in the position modes, a rate-limited position loop. Bad or stale input
+5.3 with the voltage that moves the leg at the commanded foot velocity; or,
+in the position modes, a rate-limited position loop. Bad or stale input
 never reaches the valves: the leg holds its position (or, without sensors,
 closes its valves) and says why. Pure numpy, no ROS.
 """
