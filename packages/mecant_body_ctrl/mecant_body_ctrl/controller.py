@@ -259,6 +259,7 @@ class BodyController:
         elif self.mode == 'motion':
             self.walking.reach(fresh(self.p, t, legs), op)
         self.support.unloading = {i: s for i, s in self.support.unloading.items() if i in self.support.lifted}
+        self.support.waited = {i: s for i, s in self.support.waited.items() if i in self.support.lifted}
         out = self._step(t, legs, roll, pitch, gyro, op, accel)
         out.search = self.searching(t, legs, out.support)
         out.swing = self.walking.swing_targets(legs, out.support, self.support.lifted)
@@ -407,7 +408,7 @@ class BodyController:
             feas.change_support_set = True
             out.feasibility = feas
             return out
-        forces = self._ramp(t, support, feet, joints, thrust, forces, wrench, carried, check)
+        forces = self._ramp(t, dt, support, feet, joints, thrust, forces, base, wrench, carried, check, msgs)
         result = {i: forces[k] for k, i in enumerate(support)}
         self._last_forces, self._last_wrench = result, wrench
         foot_v = -self.posture.target_rate * up   # the feet stay on the ground as the body moves along up
@@ -416,7 +417,8 @@ class BodyController:
                           positions=self._places(), reference=np.r_[self._velocity, self._rate],
                           foot_velocity={i: foot_v for i in support})
 
-    def _ramp(self, t, support, feet, joints, thrust, forces, wrench, distribute, check) -> np.ndarray:
+    def _ramp(self, t, dt, support, feet, joints, thrust, forces, base, wrench, distribute, check,
+              msgs) -> np.ndarray:
         """Legs being unloaded or loaded (4.4): ``w F_all + (1 - w) F_rest``, w linear in time, for
         the vertical components; the horizontal ones blend with ``w ** support_thrust_exponent``.
 
@@ -429,7 +431,8 @@ class BodyController:
         tangential/normal ratio goes as ``w``, so the ratio of the foot
         behind a delayed force loop stays away from the slip limit where
         the normal force is smallest. When the legs that stay cannot carry
-        the wrench alone, the leg stays (:meth:`_stay`).
+        the wrench alone, a step waits (:meth:`_waiting_rest`) and then the
+        leg stays (:meth:`_stay`).
         """
         moving = [k for k, i in enumerate(support) if i in self.support.lifted or i in self.support.loading]
         if not moving:
@@ -438,10 +441,13 @@ class BodyController:
         stay = [k for k in range(len(support)) if k not in moving]
         rest = distribute(feet[stay], wrench, joints[stay], thrust[stay]) if len(stay) >= 3 else None
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
-            for k in moving:
-                if support[k] in self.support.lifted:
-                    self._stay(t, support[k])
-            return forces
+            lifting = [support[k] for k in moving if support[k] in self.support.lifted]
+            rest = self._waiting_rest(dt, lifting, feet[stay], base, wrench, joints[stay], thrust[stay],
+                                      distribute, check, msgs) if len(stay) >= 3 else None
+            if rest is None:
+                for i in lifting:
+                    self._stay(t, i)
+                return forces
         w = float(np.mean([self.support.weight(t, support[k]) for k in moving]))
         wh = w ** self.p['body_control.support_thrust_exponent']
         weight = np.array([wh, wh, w])                   # per component: x, y (thrust), z
@@ -449,10 +455,34 @@ class BodyController:
         blended[stay] += (1.0 - weight) * rest
         return blended
 
+    def _waiting_rest(self, dt, lifting, feet, base, wrench, joints, thrust, distribute, check, msgs):
+        """The legs that stay cannot yet carry ``wrench`` without the lifting legs (4.3): their
+        steps wait, each at its present share, while the others carry the largest share of the
+        corrections and motion above ``base`` they can without pulling. Returns that distribution,
+        or None (the steps are called off) once a step has waited ``gait.step_patience`` or when
+        the others cannot carry even ``base``."""
+        waited = {i: self.support.waited.get(i, 0.0) + dt for i in lifting}
+        if not lifting or max(waited.values()) > self.p['gait.step_patience']:
+            return None
+
+        def upward(f, forces):
+            return FZ.Feasibility(upward_force=forces is None or check(f, forces, joints).upward_force)
+        rest, _, feas, share, _ = FZ.feasible_distribution(lambda f, w: distribute(f, w, joints, thrust), feet,
+                                                           base, wrench - base, upward)
+        if feas.upward_force:
+            return None
+        for i in lifting:              # the unloading ramp's clock stops: the leg keeps its share
+            self.support.unloading[i] += dt
+        self.support.waited.update(waited)
+        msgs.append(f'leg {", ".join(map(str, lifting))} waits to lift: the others carry {share:.2f} '
+                    f'of the corrections and motion')
+        return rest
+
     def _stay(self, t: float, leg: int) -> None:
         """The others cannot carry the wrench without ``leg`` (4.3): a step of the gait is called
         off and the leg loaded back from its present share; a lift asked for by the service
         starts its unloading over."""
+        self.support.waited.pop(leg, None)
         if self.mode == 'walk' and leg in self.walking.gait.swings:
             weight = self.support.weight(t, leg)
             self.walking.gait.cancel(t, leg)

@@ -30,6 +30,7 @@ class Support:
         self.p = p
         self.lifted: dict[int, np.ndarray | None] = {}   # leg -> foot target in the air (None: not yet captured)
         self.unloading: dict[int, float] = {}            # leg -> time its unloading ramp started
+        self.waited: dict[int, float] = {}               # leg -> how long its unloading has waited [s]
         self.loading: dict[int, float] = {}              # leg -> time it landed: its loading ramp
         self.landed: dict[int, float] = {}               # leg -> time it landed, for one ramp time
         self.landing_force: dict[int, float] = {}        # leg -> vertical force it carried as it landed [N]

@@ -271,6 +271,40 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
     assert out.forces[1][2] > 1000.0                         # ... and the leg loaded back
 
 
+def test_a_step_the_others_cannot_yet_carry_waits_at_the_leg_s_share_then_is_called_off():
+    """Legs 2-6 carry the weight without leg 1 but not with the attitude corrections: the step
+    waits, leg 1's share held where it is, while the others carry what they can of the
+    corrections; after gait.step_patience the step is called off. With no patience it is at once."""
+    def walk(patience):
+        c = BodyController({**P, 'gait.step_patience': patience})
+        c.set_mode('walk')
+        forward = Operator(velocity=np.array([0.1, 0.0, 0.0]), deadman=True)
+        feet = {i: CENTRES[i - 1].copy() for i in range(1, 7)}
+        feet[1][0] -= 0.2                  # leg 1 nearest its boundary: the free gait steps it first
+        feet[2][0] -= 0.09                 # the centre of gravity near the edge of legs 2, 5 and 6
+        t, seen = 0.0, []
+        while t < 2.0:
+            out = c.step(t, {i: LegInput(f.copy(), np.array([0.3, 0.3, 0.0]), t) for i, f in feet.items()},
+                         -0.03 if t > 0.1 else 0.0, 0.03 if t > 0.1 else 0.0, np.zeros(3), forward)
+            waits = [m for m in out.messages if m.startswith('leg 1 waits to lift')]
+            seen.append((t, 1 in c.support.lifted, c.support.weight(t, 1) if 1 in c.support.lifted else None, waits))
+            t += 0.033
+        return seen
+
+    seen = walk(P['gait.step_patience'])
+    waiting = [k for k, (_, _, _, waits) in enumerate(seen) if waits]
+    assert waiting, 'no step waited'
+    first = waiting[0]
+    run = [k for k in range(first, len(seen)) if seen[k][3]]
+    run = run[:next((n for n in range(1, len(run)) if run[n] != run[n - 1] + 1), len(run))]
+    weights = [seen[k][2] for k in run]
+    assert max(weights) - min(weights) < 1e-9 and weights[0] > 0.5       # the share held, not shed
+    assert (len(run) - 1) * 0.033 <= P['gait.step_patience'] + 0.033
+    after = seen[run[-1] + 1]
+    assert not after[1] and not after[3]                                  # then called off: leg 1 supports
+    assert not any(waits for _, _, _, waits in walk(0.0))
+
+
 def test_decomposed_places_yield_to_the_force_the_legs_spend_against_each_other():
     c = BodyController({**P, 'body_control.leg_mode': 'decomposed'})
     push = np.array([300.0, 0.0, 2000.0])        # leg 1 pushes forward, the others hold it back

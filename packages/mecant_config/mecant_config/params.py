@@ -226,6 +226,8 @@ SCHEMA: dict[str, Spec] = {
     'gait.duty_horizon': _f('free gait: a support leg with less duty time than this steps [s]', 0.0, 30.0),
     'gait.placement': _f('landing point ahead of the CWV centre, fraction of its radius [-]', 0.0, 1.0),
     'gait.load_reserve': _f('the legs that stay must carry this much more than the weight [-]', 0.0, 1.0),
+    'gait.step_patience': _f('a step whose leg the others cannot yet relieve waits this long before it is '
+                             'called off [s]', 0.0, 5.0),
     'body_control.stabilising_gain': _f('stabilising force gain [N/m] (4.3)', 0.0, 1e6),
     'body_control.stabilising_max': _f('stabilising force cap [N]', 0.0, 1e5),
     'distribution.method': Spec(str, 'leg force distribution (4.3)', choices=('pseudoinverse', 'two_phase', 'qp'),
