@@ -274,7 +274,8 @@ def test_a_step_the_others_cannot_carry_is_called_off_and_the_leg_loaded_back():
 def test_a_step_the_others_cannot_yet_carry_waits_at_the_leg_s_share_then_is_called_off():
     """Legs 2-6 carry the weight without leg 1 but not with the attitude corrections: the step
     waits, leg 1's share held where it is, while the others carry what they can of the
-    corrections; after gait.step_patience the step is called off. With no patience it is at once."""
+    corrections; after gait.step_patience the step is called off. With no patience it
+    is at once."""
     def walk(patience):
         c = BodyController({**P, 'gait.step_patience': patience})
         c.set_mode('walk')
@@ -291,7 +292,8 @@ def test_a_step_the_others_cannot_yet_carry_waits_at_the_leg_s_share_then_is_cal
             t += 0.033
         return seen
 
-    seen = walk(P['gait.step_patience'])
+    patience = 0.3
+    seen = walk(patience)
     waiting = [k for k, (_, _, _, waits) in enumerate(seen) if waits]
     assert waiting, 'no step waited'
     first = waiting[0]
@@ -299,7 +301,7 @@ def test_a_step_the_others_cannot_yet_carry_waits_at_the_leg_s_share_then_is_cal
     run = run[:next((n for n in range(1, len(run)) if run[n] != run[n - 1] + 1), len(run))]
     weights = [seen[k][2] for k in run]
     assert max(weights) - min(weights) < 1e-9 and weights[0] > 0.5       # the share held, not shed
-    assert (len(run) - 1) * 0.033 <= P['gait.step_patience'] + 0.033
+    assert (len(run) - 1) * 0.033 <= patience + 0.033
     after = seen[run[-1] + 1]
     assert not after[1] and not after[3]                                  # then called off: leg 1 supports
     assert not any(waits for _, _, _, waits in walk(0.0))

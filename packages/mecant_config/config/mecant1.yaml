@@ -272,8 +272,8 @@
       load_reserve: 0.15           # [-] a step is taken only if the legs that stay can carry 1.15 x the weight:
                                    #     actuator force left for the attitude corrections (4.3). est.
       placement: 0.9               # [-] landing point ahead of the CWV centre, fraction of the radius
-      step_patience: 0.3           # [s] a step whose leg the others cannot yet relieve waits this long, the leg
-                                   #     at its share, before it is called off (4.3). est.
+      step_patience: 0.0           # [s] a step whose leg the others cannot yet relieve waits this long, the leg
+                                   #     at its share, before it is called off (4.3); 0: at once (docs/WALKING.md)
     distribution:
       method: "two_phase"          # pseudoinverse | two_phase | qp
       plane: "force_normal"        # body | terrain | force_normal (4.3.1)
