@@ -431,8 +431,8 @@ class BodyController:
         tangential/normal ratio goes as ``w``, so the ratio of the foot
         behind a delayed force loop stays away from the slip limit where
         the normal force is smallest. When the legs that stay cannot carry
-        the wrench alone, a step waits (:meth:`_waiting_rest`) and then the
-        leg stays (:meth:`_stay`).
+        the wrench alone, a step waits up to ``gait.step_patience``
+        (:meth:`_waiting_rest`), then the leg stays (:meth:`_stay`).
         """
         moving = [k for k, i in enumerate(support) if i in self.support.lifted or i in self.support.loading]
         if not moving:
