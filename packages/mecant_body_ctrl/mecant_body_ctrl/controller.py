@@ -465,8 +465,8 @@ class BodyController:
         if not lifting or max(waited.values()) > self.p['gait.step_patience']:
             return None
 
-        def upward(f, forces):
-            return FZ.Feasibility(upward_force=forces is None or check(f, forces, joints).upward_force)
+        def upward(f, forces):         # only a pulling leg stops the wait
+            return FZ.Feasibility(upward_force=check(f, forces, joints).upward_force)
         rest, _, feas, share, _ = FZ.feasible_distribution(lambda f, w: distribute(f, w, joints, thrust), feet,
                                                            base, wrench - base, upward)
         if feas.upward_force:
