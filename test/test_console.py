@@ -1,5 +1,5 @@
 """Clean start and stop: every console script and script answers --help at once; nodes stop on
-SIGINT/SIGTERM within a second whatever their clock, and sleep while they wait for it; each leg node is
+SIGINT/SIGTERM soon whatever their clock, and sleep while they wait for it; each leg node is
 named after its leg."""
 import os
 import pathlib
@@ -59,8 +59,12 @@ def wait_for_node(domain_id: int, name: str, timeout: float = 60.0) -> None:
     time.sleep(1.0)                                   # and past its first callbacks
 
 
-# A leg controller stops within 0.3 s on a quiet machine; 1.14 s was measured while the rest of the
-# suite loaded both cores, so the bound is 2 s (the simulator's, below, 3 s for the same reason).
+# A node stops within 0.3 s (the simulator, which releases PyBullet and the middleware, within 1 s)
+# on a quiet machine; while the rest of the suite loads both cores up to 2.2 s was measured here and
+# 1.5 s for the body controller on CI. The bound, 3 s for every node, tells stopping from hanging.
+STOP_WITHIN = 3.0
+
+
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 @pytest.mark.parametrize('clock', ['wall', 'sim time, no /clock'])
 def test_a_leg_controller_stops_soon_whatever_its_clock(mecant_processes, sig, clock):
@@ -70,25 +74,23 @@ def test_a_leg_controller_stops_soon_whatever_its_clock(mecant_processes, sig, c
     assert proc.poll() is None
     t0 = time.monotonic()
     proc.send_signal(sig)
-    proc.wait(timeout=5.0)
-    assert time.monotonic() - t0 <= 2.0
+    proc.wait(timeout=10.0)
+    assert time.monotonic() - t0 <= STOP_WITHIN
     out = mecant_processes.stop('leg')
     assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
 
 
-# The simulator releases PyBullet and the middleware on its way out: within 1 s on a quiet machine,
-# up to 2.2 s measured while the rest of the suite loads both cores.
-@pytest.mark.parametrize('script, node, args, within', [
-    ('body_controller', 'body_controller', ['-p', 'use_sim_time:=true'], 1.0),
-    ('mecant_sim', 'mecant_sim', ['-p', 'scenario:=flat'], 3.0)])
-def test_the_body_controller_and_the_simulator_stop_soon_after_sigterm(mecant_processes, script, node, args, within):
+@pytest.mark.parametrize('script, node, args', [
+    ('body_controller', 'body_controller', ['-p', 'use_sim_time:=true']),
+    ('mecant_sim', 'mecant_sim', ['-p', 'scenario:=flat'])])
+def test_the_body_controller_and_the_simulator_stop_soon_after_sigterm(mecant_processes, script, node, args):
     proc = mecant_processes.start(script, [console(script), '--ros-args', *args])
     wait_for_node(mecant_processes.domain_id, node)
     assert proc.poll() is None
     t0 = time.monotonic()
     proc.send_signal(signal.SIGTERM)
     proc.wait(timeout=10.0)
-    assert time.monotonic() - t0 <= within
+    assert time.monotonic() - t0 <= STOP_WITHIN
     out = mecant_processes.stop(script)
     assert 'Traceback' not in out and 'FATAL' not in out, out[-2000:]
 

@@ -34,9 +34,13 @@ def rig(mecant_clocked_nodes):
     valves = {i: io.create_publisher(ValveCommand, f'leg_{i}/valve_command', 10) for i in range(1, 7)}
 
     def advance(seconds):
+        """Step 10 ms at a time, each time spinning until its /clock messages are in (a loaded host
+        must not overflow the subscription's queue)."""
+        per_step = round(0.01 / node.p['sim.clock_period'])
         for _ in range(int(round(seconds / 0.01))):
+            want = len(got['clock']) + per_step
             node.advance(0.01)
-            g.spin(0.002)
+            g.spin_until(lambda: len(got['clock']) >= want, 1.0)
     g.spin_until(lambda: io.count_publishers('/clock') > 0, 2.0)
     return g, node, io, got, valves, advance
 
