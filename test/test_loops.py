@@ -24,6 +24,29 @@ def test_margins_of_an_integrator_with_a_delay():
     assert m['gain_margin'] == pytest.approx(20 * math.log10(w180 / k), abs=0.1)
 
 
+def test_a_resonance_past_minus_360_degrees_is_as_far_from_minus_one_as_its_wrapped_phase():
+    """L = K e^{-sT} / s times a light resonance at 6.5 Hz that lifts |L| over 1 again, long after
+    the phase passed -180 deg with |L| < 1 (as the legs' oil mode in the roll loop): the phase
+    margin at that last crossover is the phase's distance above -540 deg, the gain margin the first
+    phase crossover's. Where the phase passed -180 deg with |L| > 1, the margin stays negative."""
+    def loop(f, k, delay, zeta=0.02, fn=6.5):
+        s, wn = 2j * math.pi * f, 2.0 * math.pi * fn
+        return k * np.exp(-s * delay) / s * wn ** 2 / (s ** 2 + 2.0 * zeta * wn * s + wn ** 2)
+    f = np.geomspace(0.1, 20.0, 4000)
+    m = L.margins(f, loop(f, math.pi, 0.1))
+    mag = np.abs(loop(f, math.pi, 0.1))
+    last = np.nonzero((mag[:-1] >= 1.0) & (mag[1:] < 1.0))[0][-1]
+    assert f[last] > 6.5 and m['crossover'] == pytest.approx(f[last], rel=0.01)
+    phase = np.degrees(np.unwrap(np.angle(loop(f, math.pi, 0.1))))
+    assert -540.0 < phase[last] < -360.0
+    assert m['phase_margin'] == pytest.approx(phase[last] + 540.0, abs=1.0)
+    first = np.nonzero(phase < -180.0)[0][0]                      # about 1 / (4 T) = 2.5 Hz
+    assert m['phase_crossover'] == pytest.approx(f[first], rel=0.01)
+    assert m['gain_margin'] == pytest.approx(-20.0 * math.log10(mag[first]), abs=0.1)
+    unstable = L.margins(f, loop(f, 10.0 * math.pi, 0.2, zeta=0.5))
+    assert unstable['phase_margin'] < 0.0
+
+
 def test_the_loop_as_it_runs_is_its_stiffness_and_damping_on_the_identified_plant():
     """Standing on six legs the rules stay in their dead zone: the loop gain measured from the
     feedback equals K P_y + D P_rate computed from the plant's responses. (Half the identification's

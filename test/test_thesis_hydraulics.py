@@ -136,11 +136,18 @@ def test_figs_45_46_the_stick_slip_puts_the_ankle_behind_the_estimate():
 
 
 def test_the_predictor_keeps_the_delayed_force_loop_from_ringing():
-    # 20 ms on each leg-side hop (sensors -> leg, leg -> valve): the PI alone limit-cycles;
-    # with the predictor the ankle settles as without delay (scripts/leg_delay_bench.py)
+    # 20 ms on each leg-side hop (sensors -> leg, leg -> valve): the PI alone limit-cycles behind
+    # the leg spring; with the predictor the ankle settles there (after an overshoot: the rate
+    # under-predicts so stiff a support), and behind a five times softer support the large step
+    # rings less than without it (at half a blocked actuator's rate, 7e4 N/(V s) vertical, it
+    # over-predicts the soft support and rings more: scripts/leg_delay_bench.py)
     alone = E.delayed_step(P, 0.02, predictor=False)
     predicted = E.delayed_step(P, 0.02, predictor=True)
     undelayed = E.delayed_step(P, 0.0)
     assert alone['peak_to_peak'] > 1000.0
-    assert predicted['peak_to_peak'] < 20.0 and predicted['step']['overshoot'] < 0.05
-    assert predicted['step']['reach'] < 2.5 * undelayed['step']['reach']
+    assert predicted['peak_to_peak'] < 20.0 and predicted['step']['reach'] < 2.5 * undelayed['step']['reach']
+    soft = P['hydraulics.leg_stiffness'][1] / 5.0
+    soft_alone, soft_predicted = (E.delayed_step(P, 0.02, predictor=on, ref_from=1000.0, ref_to=6000.0,
+                                                 stiffness=soft) for on in (False, True))
+    assert soft_predicted['peak_to_peak'] < 0.5 * soft_alone['peak_to_peak']
+    assert soft_predicted['step']['overshoot'] < 0.06

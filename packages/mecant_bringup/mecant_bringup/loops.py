@@ -185,10 +185,17 @@ def linear_loop(r: Response, stiffness: float, damping: float, rate: np.ndarray 
 
 
 def margins(f: np.ndarray, loop: np.ndarray) -> dict[str, float]:
-    """Phase margin [deg] at the last gain crossover (|L| falling through 1) and gain margin [dB]
-    where the phase next falls through -180 deg above it, interpolated in log frequency (NaN
-    where the grid has no such crossing). The phase is unwrapped from the lowest frequency,
-    taken there in (-270, 90] deg."""
+    """Phase margin [deg] at the last gain crossover (|L| falling through 1) and gain margin [dB],
+    interpolated in log frequency (NaN where the grid has no such crossing).
+
+    The phase is unwrapped from the lowest frequency, taken there in (-270, 90] deg. The phase
+    margin is 180 deg plus the phase at the crossover. Where that is negative but the phase passed
+    every -180 deg + k 360 deg below the crossover with |L| < 1 (a resonance, the legs' oil mode,
+    lifting |L| over 1 again above the first phase crossover), the locus does not circle -1 and
+    the margin is the phase's distance to the nearest such level. The gain margin is the smallest
+    -20 log |L| where the phase falls through -180 deg + k 360 deg: above the last gain crossover,
+    or below it with |L| < 1 (a crossing with |L| > 1 below the crossover is conditional
+    stability, not a margin)."""
     f = np.asarray(f, float)
     lf, mag = np.log10(f), 20.0 * np.log10(np.abs(loop))
     phase = np.degrees(np.unwrap(np.angle(loop)))
@@ -197,16 +204,21 @@ def margins(f: np.ndarray, loop: np.ndarray) -> dict[str, float]:
 
     def at(i, a, x):
         return x[i] + a * (x[i + 1] - x[i])
+    crossings = []                                    # (index, gain margin [dB], frequency [Hz])
+    for j in range(len(f) - 1):
+        level = 360.0 * math.floor((phase[j] + 180.0) / 360.0) - 180.0     # the next -180 + k 360 below
+        if phase[j] >= level > phase[j + 1]:
+            a = (phase[j] - level) / (phase[j] - phase[j + 1])
+            crossings.append((j, -at(j, a, mag), 10 ** at(j, a, lf)))
     down = [i for i in range(len(f) - 1) if mag[i] >= 0.0 > mag[i + 1]]
-    first = 0
+    last = down[-1] if down else -1
     if down:
-        i = down[-1]
-        a = mag[i] / (mag[i] - mag[i + 1])
-        out['crossover'], out['phase_margin'] = 10 ** at(i, a, lf), 180.0 + at(i, a, phase)
-        first = i
-    for j in range(first, len(f) - 1):
-        if phase[j] >= -180.0 > phase[j + 1]:
-            a = (phase[j] + 180.0) / (phase[j] - phase[j + 1])
-            out['phase_crossover'], out['gain_margin'] = 10 ** at(j, a, lf), -at(j, a, mag)
-            break
+        a = mag[last] / (mag[last] - mag[last + 1])
+        out['crossover'], out['phase_margin'] = 10 ** at(last, a, lf), 180.0 + at(last, a, phase)
+        if out['phase_margin'] < 0.0 and all(gm > 0.0 for j, gm, _ in crossings if j < last):
+            above = out['phase_margin'] % 360.0        # above the last -180 + k 360 passed
+            out['phase_margin'] = min(above, 360.0 - above)
+    margins_ = [(gm, fc) for j, gm, fc in crossings if j >= last or gm > 0.0]
+    if margins_:
+        out['gain_margin'], out['phase_crossover'] = min(margins_)
     return out

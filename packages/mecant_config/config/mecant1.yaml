@@ -97,9 +97,12 @@
       pi_integral_limit: 2.0       # [V] clamp of the integral term (5.3.2, Fig. 62-63)
       # Dead-time predictor (force_control.DeadTimePredictor): the PI closes on the estimate plus what
       # the voltages of the last transport.sensor_delay + valve_delay add, at Eq. 70's rate K_fm.
-      # Half the small-signal rate of a blocked actuator on rigid ground (horizontal, vertical, rotary:
-      # 2.7e4, 1.4e5, ~500), so that a softer support is not over-predicted: scripts/leg_delay_bench.py
-      predictor_rate: [1.4e+4, 7.0e+4, 250.0]   # [N/(V s), N/(V s), N m/(V s)]
+      # 0.3 of the small-signal rate of a blocked actuator on rigid ground (horizontal, vertical, rotary:
+      # 2.7e4, 1.4e5, ~500): a softer support, or a lightly loaded foot that lifts off as its force
+      # falls, is not over-predicted: at half the blocked rate walk_turn's lightly loaded feet hop at
+      # 6 Hz with 20 ms per hop; the lower the rate, the less gain margin the four-leg roll loop keeps
+      # (scripts/leg_delay_bench.py, scripts/identify_loops.py, docs/CLOSED_LOOP.md)
+      predictor_rate: [8.4e+3, 4.2e+4, 150.0]   # [N/(V s), N/(V s), N m/(V s)]
       compliance_p: 4.0e-6         # [m/N] 0.0040 mm/N (5.3.1, Fig. 48)
       compliance_i: 2.0e-6         # [m/N per servo cycle] 0.0020 mm/N (5.3.1)
       compliance_filter: 0.885     # weight of the previous correction (5.3.1, Fig. 49)
