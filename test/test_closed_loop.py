@@ -83,7 +83,7 @@ def test_at_20_ms_per_hop_the_legs_carry_the_force_order_of_the_altitude_steps()
     """Offline, every hop 20 ms late: the legs' estimated forces sum to within 10 % of the order
     (95 % of samples) through the altitude steps and couples, because the supporting legs move at the
     speed the altitude ramp asks (their valves' feedforward) instead of needing a force error for it;
-    without that feedforward the same run misses (0.124 of the order)."""
+    without that feedforward the same run misses (0.111 of the order)."""
     from mecant_bringup.offline import play
     from mecant_config.timing import delays
     run = load_run('altitude_attitude')

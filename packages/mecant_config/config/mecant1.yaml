@@ -208,16 +208,15 @@
       # Altitude in m / N: the five-leg set in proportion to the supporting legs; the four-leg set half
       # of that, since fewer legs have less friction to damp the body (4.1.3: the four-leg runs were
       # worse, "caused by the reduced sum of the total friction"; in proportion, 667 N, the four-leg
-      # altitude loop has PM 41 deg and support_release leaves its band by 37 mm at 20 ms per hop:
-      # docs/CLOSED_LOOP.md, Margins). The brake is a quarter of the acceleration ("braking forces
+      # altitude loop has PM 41 deg: docs/CLOSED_LOOP.md, Margins). The brake is a quarter of the acceleration ("braking forces
       # need to be much smaller than accelerating forces"; at half of it the brake, 160 ms late,
       # costs the six-leg altitude loop 9 dB of gain margin).
       rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 250.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_5: [0.015, 833.0, 583.0, 125.0, 0.75, 0.04, 0.02, 208.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_4: [0.015, 333.0, 233.0, 50.0, 0.75, 0.04, 0.02, 83.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       # Attitude in rad / N m: dead zone 0.5 deg; Fig. 19 slope and limit. Four legs: half of the
-      # 1 680 N m the six- and five-leg sets' trend gives (with 1 680 N m the four-leg pitch loop has
-      # GM 5.2 dB at 20 ms per hop).
+      # 1 680 N m the six- and five-leg sets' trend gives, for the same reason (with 1 680 N m the
+      # four-leg pitch loop keeps GM 6.6 dB at 20 ms per hop, as with 840).
       rules_attitude_6: [0.0087, 1500.0, 1500.0, 0.0, 0.75, 0.015, 0.02, 500.0, 3.0, 2.0, 0.15, 2.0, 50000.0, 3.0]
       rules_attitude_5: [0.0087, 1575.0, 1575.0, 0.0, 0.75, 0.015, 0.02, 530.0, 3.0, 2.0, 0.15, 2.0, 52500.0, 3.0]
       rules_attitude_4: [0.0087, 840.0, 840.0, 0.0, 0.75, 0.015, 0.02, 280.0, 3.0, 2.0, 0.15, 2.0, 28000.0, 3.0]
@@ -238,7 +237,7 @@
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       support_thrust_exponent: 2.0  # [-] ... its horizontal force as w**this of the ramp's share w (controller._ramp):
                                   # thrust before weight. walk_flat's max F_t/F_n at 10 ms per hop, seeds 0-2:
-                                  # 0.28/0.28/0.24; with 1, 0.26/0.30/0.28 (docs/CLOSED_LOOP.md)
+                                  # 0.25/0.27/0.24; with 1, 0.22/0.22/0.23 (docs/CLOSED_LOOP.md)
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
