@@ -208,9 +208,9 @@
       # Altitude in m / N: the five-leg set in proportion to the supporting legs; the four-leg set half
       # of that, since fewer legs have less friction to damp the body (4.1.3: the four-leg runs were
       # worse, "caused by the reduced sum of the total friction"; in proportion, 667 N, the four-leg
-      # altitude loop has PM 41 deg: docs/CLOSED_LOOP.md, Margins). The brake is a quarter of the acceleration ("braking forces
-      # need to be much smaller than accelerating forces"; at half of it the brake, 160 ms late,
-      # costs the six-leg altitude loop 9 dB of gain margin).
+      # altitude loop has PM 41 deg: docs/CLOSED_LOOP.md, Margins). The brake is a quarter of the
+      # acceleration ("braking forces need to be much smaller than accelerating forces"; at half of
+      # it the brake, 160 ms late, costs the six-leg altitude loop 9 dB of gain margin).
       rules_altitude_6: [0.015, 1000.0, 700.0, 150.0, 0.75, 0.04, 0.02, 250.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_5: [0.015, 833.0, 583.0, 125.0, 0.75, 0.04, 0.02, 208.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
       rules_altitude_4: [0.015, 333.0, 233.0, 50.0, 0.75, 0.04, 0.02, 83.0, 4.0, 2.0, 0.15, 1.5, 0.0, 3.0]
