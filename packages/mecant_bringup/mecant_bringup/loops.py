@@ -218,7 +218,7 @@ def margins(f: np.ndarray, loop: np.ndarray) -> dict[str, float]:
         if out['phase_margin'] < 0.0 and all(gm > 0.0 for j, gm, _ in crossings if j < last):
             above = out['phase_margin'] % 360.0        # above the last -180 + k 360 passed
             out['phase_margin'] = min(above, 360.0 - above)
-    margins_ = [(gm, fc) for j, gm, fc in crossings if j >= last or gm > 0.0]
-    if margins_:
-        out['gain_margin'], out['phase_crossover'] = min(margins_)
+    candidates = [(gm, fc) for j, gm, fc in crossings if j >= last or gm > 0.0]
+    if candidates:
+        out['gain_margin'], out['phase_crossover'] = min(candidates)
     return out
