@@ -443,7 +443,7 @@ class BodyController:
         if rest is None or check(feet[stay], rest, joints[stay]).upward_force:
             lifting = [support[k] for k in moving if support[k] in self.support.lifted]
             rest = self._waiting_rest(dt, lifting, feet[stay], base, wrench, joints[stay], thrust[stay],
-                                      distribute, check, msgs) if len(stay) >= 3 else None
+                                      distribute, check, msgs)
             if rest is None:
                 for i in lifting:
                     self._stay(t, i)
@@ -460,9 +460,9 @@ class BodyController:
         steps wait, each at its present share, while the others carry the largest share of the
         corrections and motion above ``base`` they can without pulling. Returns that distribution,
         or None (the steps are called off) once a step has waited ``gait.step_patience`` or when
-        the others cannot carry even ``base``."""
+        the others, fewer than three or not, cannot carry even ``base``."""
         waited = {i: self.support.waited.get(i, 0.0) + dt for i in lifting}
-        if not lifting or max(waited.values()) > self.p['gait.step_patience']:
+        if not lifting or len(feet) < 3 or max(waited.values()) > self.p['gait.step_patience']:
             return None
 
         def upward(f, forces):         # only a pulling leg stops the wait
