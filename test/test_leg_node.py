@@ -75,6 +75,19 @@ def test_support_command_opens_the_vertical_valve_and_state_is_reported(rig):
     assert st.foot_position.y == pytest.approx(-0.45 - 5 * 0.15, abs=1e-6)
 
 
+def test_the_status_is_published_when_it_changes_and_once_a_second_while_it_holds(rig):
+    graph, node, got, feed = rig
+    feed(2.5)
+    steady = [d for d in got['diag'] if d.status[0].name == 'mecant/leg_2']
+    stamps = [d.header.stamp.sec + d.header.stamp.nanosec * 1e-9 for d in steady]
+    assert [s.status[0].message for s in steady[-2:]] == ['ok', 'ok']
+    assert 2 <= len(steady) <= 5 and np.diff(stamps[-2:]) == pytest.approx(1.0, abs=0.05)   # not every 40 ms
+    feed(0.3, sensor=False)
+    faulted = next(m.header.stamp for m in got['state'] if m.fault != LegState.FAULT_NONE)
+    error = next(d for d in got['diag'] if d.status[0].level == d.status[0].ERROR)
+    assert error.header.stamp == faulted, 'a fault is published in the cycle it appears'
+
+
 def test_stale_sensors_close_the_valves_then_the_node_recovers(rig):
     graph, node, got, feed = rig
     feed(0.2)

@@ -5,7 +5,8 @@ the accelerometer unless ``linear_acceleration_covariance[0]`` is -1, the messag
 measurement") and ``joy``; publishes
 ``leg_N/command``, ``body/wrench_reference`` (WrenchStamped),
 ``body/distribution`` (ForceDistribution), ``body/state``,
-``body/force_markers`` (MarkerArray) and ``/diagnostics``. Services
+``body/force_markers`` (MarkerArray, while someone subscribes) and ``/diagnostics`` (a change at
+once, else once a second). Services
 ``body/set_mode``, ``body/set_distribution_method``, ``body/set_altitude``,
 ``body/lift_legs``.
 """
@@ -27,7 +28,7 @@ from sensor_msgs.msg import Imu, Joy
 from visualization_msgs.msg import Marker, MarkerArray
 
 from mecant_config.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from mecant_config.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
+from mecant_config.timing import NS, Patience, StatusPace, arrival_stamp, stamp_ns, to_s
 from mecant_msgs.msg import BodyState, ForceDistribution, LegCommand, LegState
 from mecant_msgs.srv import LiftLegs, SetAltitude, SetBodyMode, SetDistributionMethod
 
@@ -92,6 +93,7 @@ class BodyControllerNode(Node):
         self._arrows = {i: _arrow('leg_forces', i, (0.03, 0.06, 0.1), (1.0, 0.4, 0.0)) for i in range(1, 7)}
         self._arrows[0] = _arrow('resultant', 0, (0.05, 0.1, 0.15), (0.0, 0.0, 1.0))
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self._diag_pace = StatusPace()
         self.create_service(SetBodyMode, 'body/set_mode', self._srv_mode)
         self.create_service(SetDistributionMethod, 'body/set_distribution_method', self._srv_method)
         self.create_service(SetAltitude, 'body/set_altitude', self._srv_altitude)
@@ -292,7 +294,8 @@ class BodyControllerNode(Node):
                       deadman=self.operator.deadman)
         s.header = w.header
         self.state_pub.publish(s)
-        self.marker_pub.publish(self._force_markers(w.header, out))
+        if self.marker_pub.get_subscription_count():      # a costly message, for viewers only
+            self.marker_pub.publish(self._force_markers(w.header, out))
 
     def _force_markers(self, header, out) -> MarkerArray:
         """An arrow per supporting foot along its force order and one from the origin along the
@@ -310,12 +313,14 @@ class BodyControllerNode(Node):
         return markers
 
     def _diagnose(self, level, message, out, stamp) -> None:
-        arr = DiagnosticArray()
-        arr.header.stamp = stamp
         if self._bad_inputs:
             level = max(level, DiagnosticStatus.WARN)
             message = f'{message}; rejected: {self._bad_inputs[-1]} ({len(self._bad_inputs)}x)'
             self._bad_inputs.clear()
+        if not self._diag_pace.due(stamp_ns(stamp), level, message):
+            return
+        arr = DiagnosticArray()
+        arr.header.stamp = stamp
         st = DiagnosticStatus(level=level, name='mecant/body_controller', message=message,
                               hardware_id='mecant1')
         if out is not None:

@@ -187,3 +187,21 @@ class Patience:
 
     def reset(self) -> None:
         self.who = None
+
+
+class StatusPace:
+    """When a node's status is due on ``/diagnostics``: at once when its level or message changes,
+    else once per ``period`` of the stamps (1 s, the rate of ROS's diagnostic_updater), so that a
+    fault is heard in the cycle it appears and a steady state does not flood the topic."""
+
+    def __init__(self, period: float = 1.0):
+        self.period_ns = to_ns(period)
+        self.last: tuple | None = None
+        self.at = 0
+
+    def due(self, t_ns: int, level: int, message: str) -> bool:
+        """True (and remembered as published) when the status ``(level, message)`` stamped ``t_ns`` is due."""
+        if (level, message) == self.last and t_ns - self.at < self.period_ns:
+            return False
+        self.last, self.at = (level, message), t_ns
+        return True

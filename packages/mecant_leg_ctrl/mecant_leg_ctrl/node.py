@@ -3,8 +3,8 @@
 One node per leg (parameter ``leg_id``). Subscribes ``leg_N/sensors``
 (LegSensors, 100 Hz) and ``leg_N/command`` (LegCommand); every servo
 interval (40 ms, sim time under ``use_sim_time``) publishes
-``leg_N/valve_command`` (ValveCommand), ``leg_N/state`` (LegState) and a
-status on ``/diagnostics``. ``leg_control.controller`` and
+``leg_N/valve_command`` (ValveCommand), ``leg_N/state`` (LegState) and its
+status on ``/diagnostics`` (a change at once, else once a second). ``leg_control.controller`` and
 ``leg_control.friction_feedforward`` may be changed at run time.
 
 ``leg_controllers`` (the console script) runs all six in one process.
@@ -30,7 +30,7 @@ from mecant_msgs.msg import LegCommand, LegSensors, LegState, ValveCommand
 from .leg import Command, LegController, Reading, as_finite
 from .lockstep import LegLockstep
 from mecant_config.ros_params import LOCKSTEP_GRIDS, declare_machine_parameters, drain, lockstep_qos, run_nodes, validator
-from mecant_config.timing import NS, Patience, arrival_stamp, stamp_ns, to_s
+from mecant_config.timing import NS, Patience, StatusPace, arrival_stamp, stamp_ns, to_s
 
 PREFIXES = ('machine.', 'leg.', 'hydraulics.', 'leg_control.', 'transport.', *LOCKSTEP_GRIDS)
 
@@ -65,9 +65,10 @@ class LegControllerNode(Node):
         self.valve_pub = self.create_publisher(ValveCommand, f'leg_{n}/valve_command', reliable)
         self.state_pub = self.create_publisher(LegState, f'leg_{n}/state', reliable)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self._diag = DiagnosticArray(status=[DiagnosticStatus(     # filled in and published every cycle
+        self._diag = DiagnosticArray(status=[DiagnosticStatus(     # filled in when due
             name=f'mecant/leg_{self.leg_id}', hardware_id='mecant1',
             values=[KeyValue(key='mode'), KeyValue(key='fault'), KeyValue(key='contact')])])
+        self._diag_pace = StatusPace()
         self.create_timer(1.0, self._check_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.lockstep:
             self.create_timer(0.02, self._watchdog, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -184,6 +185,8 @@ class LegControllerNode(Node):
         if self.rejected:
             level, message = max(level, DiagnosticStatus.WARN), f'{message}; rejected: {self.rejected}'
             self.rejected = None
+        if not self._diag_pace.due(stamp_ns(stamp), level, message):
+            return
         arr = self._diag
         status = arr.status[0]
         status.level, status.message = level, message
