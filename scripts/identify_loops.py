@@ -31,6 +31,7 @@ import sys
 
 import numpy as np
 
+from mecant_body_ctrl.controller import velocity_loop_delay
 from mecant_body_ctrl.posture import RATE_FILTER
 from mecant_bringup import loops as L
 from mecant_config import params as P
@@ -49,9 +50,14 @@ def gains(p: dict, axis: str) -> tuple[float, float]:
     return p['body_control.attitude_stiffness'][k], p['body_control.attitude_damping'][k]
 
 
-def rate(p: dict, axis: str, f) -> np.ndarray | float:
-    """The damping's rate path: the altitude's filtered finite difference; the gyro as it is."""
-    return L.rate_filter(f, p['body_control.period'], RATE_FILTER) if axis == 'altitude' else 1.0
+def rate(p: dict, axis: str, r, damping: float) -> np.ndarray | float:
+    """The damping's rate path on plant ``r``: the altitude's filtered finite difference; the gyro as
+    it is; the velocity through the Smith predictor of the plant's transport (``r.round_trip``)."""
+    if axis == 'altitude':
+        return L.rate_filter(r.f, p['body_control.period'], RATE_FILTER)
+    if axis == 'velocity':
+        return L.smith_rate(r.f, damping, p['machine.mass'], r.round_trip)
+    return 1.0
 
 
 def fmt(m: dict) -> str:
@@ -72,10 +78,10 @@ def design(p: dict, axis: str, plants: list) -> tuple[float, float, list[dict]] 
     best = None
     for ks, ds in itertools.product(np.geomspace(0.1, 4.0, 25), np.geomspace(0.05, 3.0, 25)):
         k, d = k0 * ks, d0 * ds
-        ms = [L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r.f))) for r in plants]
+        ms = [L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r, d))) for r in plants]
         if not all(ok(m, SLACK) for m in ms):
             continue
-        low = min(abs(L.linear_loop(r, k, d, rate(p, axis, r.f))[0]) for r in plants)
+        low = min(abs(L.linear_loop(r, k, d, rate(p, axis, r, d))[0]) for r in plants)
         if best is None or low > best[0]:
             best = (low, k, d, ms)
     return None if best is None else best[1:]
@@ -110,10 +116,11 @@ def main() -> int:
                     args.cache.parent.mkdir(parents=True, exist_ok=True)
                     args.cache.write_bytes(pickle.dumps(cache))
             r = cache[key]
+            r.round_trip = velocity_loop_delay(p)
             plants[axis].append(r)
             k, d = gains(p, axis)
             run = L.margins(r.f, r.loop)
-            lin = L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r.f)))
+            lin = L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r, d)))
             failed += not ok(run)
             legs = 6 - len(lifted)
             print(f'{axis:8s} {legs} legs {1e3 * delay:4.0f} ms  as it runs: {fmt(run)}')

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from mecant_body_ctrl.controller import velocity_loop_delay
 from mecant_bringup import loops as L
 from mecant_bringup.offline import OfflineMachine
 from mecant_config import params as P
@@ -112,3 +113,21 @@ def test_the_velocity_loop_is_the_body_mass_behind_its_p_term():
     mass = p['machine.mass'] * w * np.abs(r.p_rate)
     assert np.all((0.6 < mass) & (mass < 1.3)), mass
     assert np.allclose(r.p_y * 1j * w, r.p_rate, rtol=0.1)      # a sum over body cycles: half a cycle ahead
+
+
+def test_behind_20_ms_per_hop_the_velocity_predictor_keeps_the_loop_s_margins():
+    """At 20 ms on every hop, with ``body_control.velocity_predictor``, the P term closes on the
+    velocity plus what its forces of the round trip add (80 ms, F dt / M): the loop as it runs is the
+    P term through :func:`loops.smith_rate` on the identified plant, with >= 45 deg and >= 6 dB;
+    without the predictor the same plant has less than 40 deg and 6 dB (PM 37 deg, GM 5 dB)."""
+    p = P.load(overrides={**DELAYED, 'body_control.velocity_predictor': True})
+    freqs = (0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.6)
+    r = L.identify(p, 'velocity', freqs=freqs)
+    gain, delay = p['body_control.velocity_gain'], velocity_loop_delay(p)
+    assert delay == pytest.approx(0.08)
+    smith = L.smith_rate(r.f, gain, p['machine.mass'], delay)
+    assert np.allclose(L.linear_loop(r, 0.0, gain, smith), r.loop, rtol=0.1)
+    m = L.margins(r.f, r.loop)
+    assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m
+    bare = L.margins(r.f, L.linear_loop(r, 0.0, gain))
+    assert bare['phase_margin'] < 40.0 and bare['gain_margin'] < 6.0, bare

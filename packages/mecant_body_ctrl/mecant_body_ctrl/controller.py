@@ -97,6 +97,14 @@ class Cycle:
     problem: str | None = None
 
 
+def velocity_loop_delay(p: dict) -> float:
+    """The velocity loop's transport round trip [s]: command, valve, sensor and state hops, each with
+    half its jitter (0 with ``body_control.velocity_predictor`` off)."""
+    if not p['body_control.velocity_predictor']:
+        return 0.0
+    return sum(p[f'transport.{k}_delay'] + 0.5 * p[f'transport.{k}_jitter'] for k in ('command', 'valve', 'sensor', 'state'))
+
+
 class BodyController:
     """One body-controller cycle every ``body_control.period``; rules every ``rule_period``."""
 
@@ -109,7 +117,8 @@ class BodyController:
         self.operator_ref = R.OperatorReference(self.mass, p['machine.inertia'], p['body_control.accel_filter'])
         self.velocity_feedback = R.VelocityFeedback(p['body_control.velocity_gain'],
                                                     p['body_control.velocity_integral_gain'],
-                                                    p['body_control.velocity_integral_limit'])
+                                                    p['body_control.velocity_integral_limit'], self.mass,
+                                                    velocity_loop_delay(p), p['body_control.period'])
         self.utility = R.UtilityForce(p['body_control.utility_fc'], p['body_control.utility_fmax'],
                                       p['body_control.utility_point'], p['body_control.utility_ramp'])
         self.mode = 'stand'

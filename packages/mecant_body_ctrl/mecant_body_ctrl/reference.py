@@ -50,14 +50,37 @@ class VelocityFeedback:
     with the distance the body has fallen behind, clamped at ``limit`` [N])
     carries what Eq. 21 does not; it is cleared when the reference is zero,
     since a body at rest has no losses to carry.
+
+    Behind a transport ``delay`` [s] (the body's command to the legs, their
+    valves, the sensors and the legs' states back: the loop's own round
+    trip), a Smith predictor on the body's ``mass`` (ours; the thesis's loop
+    had no such transport) closes the P term on the measured velocity plus
+    what its own forces of the last ``delay`` add to it (F dt / M; the plant
+    at low frequency is the body's mass), so the loop crosses over as it
+    would without the transport. The integral stays on the measured
+    velocity: a steady force meeting the losses moves no mass. Without delay
+    the measured velocity is used as it is.
     """
 
-    def __init__(self, gain: float, integral_gain: float, limit: float):
+    def __init__(self, gain: float, integral_gain: float, limit: float, mass: float = 1.0,
+                 delay: float = 0.0, period: float = 1.0):
         self.gain, self.integral_gain, self.limit = float(gain), float(integral_gain), float(limit)
+        self.mass, self.window = float(mass), float(delay)
+        self.history: deque[tuple[np.ndarray, float]] = deque(maxlen=max(1, int(np.ceil(delay / period + 1.0))))
         self.reset()
 
     def reset(self) -> None:
         self.integral = np.zeros(2)
+        self.history.clear()
+
+    def predicted(self) -> np.ndarray:
+        """Velocity the P forces of the last ``delay`` add beyond the measurement [m/s] (x, y),
+        each force held for the cycle it was issued in."""
+        total, age = np.zeros(2), 0.0
+        for force, dt in reversed(self.history):
+            total += force * max(min(dt, self.window - age), 0.0)
+            age += dt
+        return total / self.mass
 
     def update(self, v_ref, v, dt: float, integrate: bool = True) -> np.ndarray:
         """Force [N] (2,) along the body's x, y from the reference and measured velocities [m/s];
@@ -68,7 +91,11 @@ class VelocityFeedback:
             self.integral = np.clip(self.integral + self.integral_gain * error * dt, -self.limit, self.limit)
         else:
             self.integral[:] = 0.0
-        return self.gain * error + self.integral
+        if self.window <= 0.0:
+            return self.gain * error + self.integral
+        p_force = self.gain * (error - self.predicted())
+        self.history.append((p_force, dt))
+        return p_force + self.integral
 
 
 class OperatorReference:

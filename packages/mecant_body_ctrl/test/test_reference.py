@@ -50,6 +50,28 @@ def test_velocity_feedback_integral_carries_a_constant_loss_that_p_alone_falls_b
     assert out.tolist() == [300.0, 0.0]
 
 
+def test_the_velocity_predictor_keeps_a_delayed_mass_loop_from_ringing():
+    """A point body behind 80 ms of transport (20 ms per hop), P alone: the step's overshoot."""
+    p = params.load()
+    mass, dt, gain, delay = p['machine.mass'], p['body_control.period'], p['body_control.velocity_gain'], 0.08
+    lag = round(delay / 0.001)
+
+    def overshoot(predict: bool) -> float:
+        fb = R.VelocityFeedback(gain, 0.0, 0.0, mass, delay if predict else 0.0, dt)
+        v, force, seen, speeds = 0.0, [0.0] * lag, [0.0] * lag, []
+        for k in range(int(6.0 / 0.001)):            # 1 kHz plant; the controller every body period
+            if k % round(dt / 0.001) == 0:
+                f = fb.update([0.1, 0.0, 0.0], [seen[-lag], 0.0], dt, integrate=False)[0]
+            force.append(f)
+            v += 0.001 * force[-lag] / mass
+            seen.append(v)
+            speeds.append(v)
+        return max(speeds) / 0.1 - 1.0
+    assert overshoot(True) < 0.15 < 0.3 < overshoot(False)          # 8 % and 36 %
+    still = R.VelocityFeedback(6000.0, 0.0, 0.0, mass, 0.0, dt)
+    assert still.update([0.1, 0.0, 0.0], [0.04, 0.0], dt)[0] == 6000.0 * 0.06     # no delay: as it was
+
+
 def test_utility_force_path_frame_torque_and_deadman_ramp():
     u = R.UtilityForce(500.0, 4000.0, [1.3, 0, 0], ramp=0.2)
     w = u.update(1.0, 0.0, True, 0.0, 0.0, 0.033)

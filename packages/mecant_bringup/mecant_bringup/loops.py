@@ -177,6 +177,16 @@ def rate_filter(f, period: float, weight: float) -> np.ndarray:
     return weight / (1.0 - (1.0 - weight) / z)
 
 
+def smith_rate(f, gain: float, mass: float, delay: float) -> np.ndarray | float:
+    """What the velocity loop's Smith predictor (:class:`mecant_body_ctrl.reference.VelocityFeedback`)
+    makes of its P term: the term closes on v + (1 - e^(-s delay)) F / (M s), so ``gain`` acts as
+    ``gain / (1 + gain (1 - e^(-s delay)) / (M s))``; returns that factor (1 without delay)."""
+    if delay <= 0.0:
+        return 1.0
+    s = 2j * np.pi * np.asarray(f, float)
+    return 1.0 / (1.0 + gain * (1.0 - np.exp(-s * delay)) / (mass * s))
+
+
 def linear_loop(r: Response, stiffness: float, damping: float, rate: np.ndarray | float = 1.0) -> np.ndarray:
     """The loop gain of the stiffness and damping terms alone on the identified plant:
     ``K P_y + D H P_rate`` (the correction is ``-K y - D rate``, the rate through ``H``, e.g.

@@ -212,6 +212,8 @@ SCHEMA: dict[str, Spec] = {
     'body_control.velocity_integral_gain': _f('integral of the body velocity error in walk mode [N/m]',
                                               0.0, 1e6),
     'body_control.velocity_integral_limit': _f('clamp of the velocity integral\'s force [N]', 0.0, 1e5),
+    'body_control.velocity_predictor': Spec(bool, 'the velocity loop\'s Smith predictor behind transport delay '
+                                            '(the body\'s mass, the four hops\' round trip)'),
     'body_control.yaw_rate_gain': _f('yaw rate feedback in motion/walk modes [N m/(rad/s)]', 0.0, 1e6),
     'gait.kind': Spec(str, 'gait: free (Halme et al. 1993, 6.1), tripod, tetrapod or wave',
                       choices=('free', 'tripod', 'tetrapod', 'wave'),
