@@ -317,7 +317,7 @@ class BodyControllerNode(Node):
             level = max(level, DiagnosticStatus.WARN)
             message = f'{message}; rejected: {self._bad_inputs[-1]} ({len(self._bad_inputs)}x)'
             self._bad_inputs.clear()
-        if not self._diag_pace.due(stamp_ns(stamp), level, message):
+        if not self._diag_pace.due(stamp_ns(stamp), (level, message)):   # its values refresh once a second
             return
         arr = DiagnosticArray()
         arr.header.stamp = stamp

@@ -190,18 +190,20 @@ class Patience:
 
 
 class StatusPace:
-    """When a node's status is due on ``/diagnostics``: at once when its level or message changes,
-    else once per ``period`` of the stamps (1 s, the rate of ROS's diagnostic_updater), so that a
-    fault is heard in the cycle it appears and a steady state does not flood the topic."""
+    """When a node's status is due on ``/diagnostics``: at once when what it says changes (its level,
+    message and any discrete values), else once per ``period`` of the stamps (1 s, the rate of ROS's
+    diagnostic_updater), so that a fault is heard in the cycle it appears and a steady state does
+    not flood the topic."""
 
     def __init__(self, period: float = 1.0):
         self.period_ns = to_ns(period)
-        self.last: tuple | None = None
+        self.last = None
         self.at = 0
 
-    def due(self, t_ns: int, level: int, message: str) -> bool:
-        """True (and remembered as published) when the status ``(level, message)`` stamped ``t_ns`` is due."""
-        if (level, message) == self.last and t_ns - self.at < self.period_ns:
+    def due(self, t_ns: int, status) -> bool:
+        """True (and remembered as published) when ``status`` (any comparable value, e.g. a tuple of
+        level, message and mode) stamped ``t_ns`` is due."""
+        if status == self.last and t_ns - self.at < self.period_ns:
             return False
-        self.last, self.at = (level, message), t_ns
+        self.last, self.at = status, t_ns
         return True

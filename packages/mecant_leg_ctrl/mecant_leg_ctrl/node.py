@@ -4,8 +4,9 @@ One node per leg (parameter ``leg_id``). Subscribes ``leg_N/sensors``
 (LegSensors, 100 Hz) and ``leg_N/command`` (LegCommand); every servo
 interval (40 ms, sim time under ``use_sim_time``) publishes
 ``leg_N/valve_command`` (ValveCommand), ``leg_N/state`` (LegState) and its
-status on ``/diagnostics`` (a change at once, else once a second). ``leg_control.controller`` and
-``leg_control.friction_feedforward`` may be changed at run time.
+status on ``/diagnostics`` (a change at once, else once a second).
+``leg_control.controller`` and ``leg_control.friction_feedforward`` may be
+changed at run time.
 
 ``leg_controllers`` (the console script) runs all six in one process.
 """
@@ -185,7 +186,7 @@ class LegControllerNode(Node):
         if self.rejected:
             level, message = max(level, DiagnosticStatus.WARN), f'{message}; rejected: {self.rejected}'
             self.rejected = None
-        if not self._diag_pace.due(stamp_ns(stamp), level, message):
+        if not self._diag_pace.due(stamp_ns(stamp), (level, message, st.mode, st.fault, st.contact)):
             return
         arr = self._diag
         status = arr.status[0]
