@@ -56,7 +56,7 @@ def run_in_process(args, p, read) -> None:
 
 def run_processes(args, p, read) -> None:
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
@@ -66,7 +66,7 @@ def run_processes(args, p, read) -> None:
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain)
     node = Node('operator', context=context, parameter_overrides=[Parameter('use_sim_time', value=True)])
-    ex = SingleThreadedExecutor(context=context)
+    ex = EventsExecutor(context=context)          # as every node process: a recorder here takes every message
     ex.add_node(node)
     _, closers = _helpers(node, args, p, read)
     print(f'graph on ROS_DOMAIN_ID={domain} (python -m mecant_bringup.cli --domain {domain} topics)')
@@ -106,7 +106,8 @@ def main(argv=None) -> int:
         script = Script.load(args.script)
         args.duration = args.duration or script.end + 2.0
 
-        def read():      # the script's time runs from the first read (wall time: the graph runs in real time)
+        def read():      # the script's time runs from the first read, once the body controller is there
+                         # (wall time: the graph runs in real time)
             import time
             now = time.monotonic()
             start[0] = now if start[0] is None else start[0]

@@ -45,10 +45,11 @@ def main() -> int:
         node.get_logger().info(f'keyboard: {keyboard.HELP}')
         reader = keyboard_reader(keyboard)
     else:
-        script, start = Script.load(args.script), time.monotonic()
+        script, start = Script.load(args.script), []
 
-        def read():
-            t = time.monotonic() - start
+        def read():          # the script's time starts at the first read, once the body controller answers
+            start[:] = start or [time.monotonic()]
+            t = time.monotonic() - start[0]
             if t > script.end + 1.0:
                 raise SystemExit(0)
             return script.read(t)

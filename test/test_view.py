@@ -110,7 +110,10 @@ def test_a_recorded_bag_reads_with_the_mcap_reader_and_gets_its_scene(tmp_path):
     assert {s.name for s in summary.schemas.values()} >= {'foxglove.SceneUpdate', 'foxglove.FrameTransforms'}
 
 
-def test_drive_walks_the_machine_from_its_radio_buttons(tmp_path):
+@pytest.mark.parametrize('mode', [[], ['--processes']], ids=['one process', 'processes'])
+def test_drive_walks_the_machine_from_its_radio_buttons(tmp_path, mode):
+    """The script's time starts once the body controller answers (with processes, a second or more
+    after the start), so the radio's walk button is heard."""
     script = tmp_path / 'joy.yaml'
     script.write_text('- {t: 0.0, axes: [0, 0, 0, 0], buttons: [0, 0, 0, 0, 0, 0, 0]}\n'
                       '- {t: 1.0, axes: [0, 0, 0, 0], buttons: [0, 0, 0, 1, 0, 0, 0]}\n'      # walk
@@ -119,7 +122,7 @@ def test_drive_walks_the_machine_from_its_radio_buttons(tmp_path):
                       '- {t: 6.5, axes: [0, 0, 0, 0], buttons: [0, 0, 0, 0, 0, 0, 0]}\n')
     bag = tmp_path / 'bag'
     r = subprocess.run([sys.executable, str(ROOT / 'scripts' / 'drive.py'), '--script', str(script), '--bag', str(bag),
-                        '--duration', '7'], capture_output=True, text=True, timeout=120)
+                        '--duration', '7', *mode], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-2000:]
     assert 'radio: mode walk: ok' in r.stderr
     s = A.read_bag(bag)

@@ -26,7 +26,11 @@ __all__ = ['Teleop', 'keyboard_reader']
 
 
 class Teleop:
-    """Publishes ``read()`` (axes, buttons) or None on ``/joy``; radio buttons call the body's services."""
+    """Publishes ``read()`` (axes, buttons) or None on ``/joy``; radio buttons call the body's services.
+
+    ``read`` is first called once the body controller's services are there (with one process per
+    node they are discovered a second or more after the start), so a scripted joystick's time starts
+    with a machine that can answer it."""
 
     def __init__(self, node, read: Callable[[], tuple[list[float], list[int]] | None], p: dict, rate: float = 20.0):
         self.node, self.read = node, read
@@ -37,6 +41,7 @@ class Teleop:
         self.altitude_ref = p['machine.nominal_altitude']
         self.mode = 'stand'
         self.answers: list[str] = []
+        self.started = False
         node.create_subscription(BodyState, 'body/state', self._on_state, 10)
         node.create_timer(1.0 / rate, self.tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -45,6 +50,10 @@ class Teleop:
         self.mode = Radio.MODES[m.mode] if m.mode < len(Radio.MODES) else str(m.mode)
 
     def tick(self) -> None:
+        if not self.started:
+            if not self.mode_client.service_is_ready():
+                return
+            self.started = True
         state = self.read()
         if state is None:
             return
