@@ -59,7 +59,10 @@ class VelocityFeedback:
     at low frequency is the body's mass), so the loop crosses over as it
     would without the transport. The integral stays on the measured
     velocity: a steady force meeting the losses moves no mass. Without delay
-    the measured velocity is used as it is.
+    the measured velocity is used as it is. A plain Smith predictor on an
+    integrating plant rejects load disturbances poorly (Åström, Hang and Lim
+    1994); walking, it costs slip (docs/CLOSED_LOOP.md, Margins), so it is off
+    by default (``body_control.velocity_predictor``).
     """
 
     def __init__(self, gain: float, integral_gain: float, limit: float, mass: float = 1.0,
