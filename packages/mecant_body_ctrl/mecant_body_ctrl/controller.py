@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mecant_config import kinematics as K
+from mecant_config.timing import transport_delay
+from mecant_leg_ctrl.force_control import DeadTimePredictor
 from mecant_leg_ctrl.leg import MODE_IDLE
 
 from . import distribution as D
@@ -102,7 +104,15 @@ def velocity_loop_delay(p: dict) -> float:
     half its jitter (0 with ``body_control.velocity_predictor`` off)."""
     if not p['body_control.velocity_predictor']:
         return 0.0
-    return sum(p[f'transport.{k}_delay'] + 0.5 * p[f'transport.{k}_jitter'] for k in ('command', 'valve', 'sensor', 'state'))
+    return transport_delay(p, ('command', 'valve', 'sensor', 'state'))
+
+
+def velocity_predictor(p: dict) -> DeadTimePredictor | None:
+    """The velocity loop's Smith predictor (the body's mass over :func:`velocity_loop_delay`), or None."""
+    window = velocity_loop_delay(p)
+    if window <= 0.0:
+        return None
+    return DeadTimePredictor(np.full(2, 1.0 / p['machine.mass']), window, p['body_control.period'])
 
 
 class BodyController:
@@ -117,8 +127,8 @@ class BodyController:
         self.operator_ref = R.OperatorReference(self.mass, p['machine.inertia'], p['body_control.accel_filter'])
         self.velocity_feedback = R.VelocityFeedback(p['body_control.velocity_gain'],
                                                     p['body_control.velocity_integral_gain'],
-                                                    p['body_control.velocity_integral_limit'], self.mass,
-                                                    velocity_loop_delay(p), p['body_control.period'])
+                                                    p['body_control.velocity_integral_limit'],
+                                                    velocity_predictor(p))
         self.utility = R.UtilityForce(p['body_control.utility_fc'], p['body_control.utility_fmax'],
                                       p['body_control.utility_point'], p['body_control.utility_ramp'])
         self.mode = 'stand'

@@ -51,39 +51,29 @@ class VelocityFeedback:
     carries what Eq. 21 does not; it is cleared when the reference is zero,
     since a body at rest has no losses to carry.
 
-    Behind a transport ``delay`` [s] (the body's command to the legs, their
-    valves, the sensors and the legs' states back: the loop's own round
-    trip), a Smith predictor on the body's ``mass`` (ours; the thesis's loop
-    had no such transport) closes the P term on the measured velocity plus
-    what its own forces of the last ``delay`` add to it (F dt / M; the plant
-    at low frequency is the body's mass), so the loop crosses over as it
-    would without the transport. The integral stays on the measured
-    velocity: a steady force meeting the losses moves no mass. Without delay
-    the measured velocity is used as it is. A plain Smith predictor on an
-    integrating plant rejects load disturbances poorly (Åström, Hang and Lim
-    1994); walking, it costs slip (docs/CLOSED_LOOP.md, Margins), so it is off
-    by default (``body_control.velocity_predictor``).
+    Behind transport, a ``predictor`` (a
+    :class:`mecant_leg_ctrl.force_control.DeadTimePredictor` at 1/M per
+    axis over the loop's round trip: the body's command to the legs, their
+    valves, the sensors and the legs' states back; ours, the thesis's loop had
+    no such transport) closes the P term on the measured velocity plus what
+    its own forces of that round trip add to the body's mass (F dt / M; the
+    plant at low frequency is the body's mass), so the loop crosses over as it
+    would without the transport. The integral stays on the measured velocity:
+    a steady force meeting the losses moves no mass. A plain Smith predictor on
+    an integrating plant rejects load disturbances poorly (Åström, Hang and
+    Lim 1994); walking, it costs slip (docs/CLOSED_LOOP.md, Margins), so it is
+    off by default (``body_control.velocity_predictor``).
     """
 
-    def __init__(self, gain: float, integral_gain: float, limit: float, mass: float = 1.0,
-                 delay: float = 0.0, period: float = 1.0):
+    def __init__(self, gain: float, integral_gain: float, limit: float, predictor=None):
         self.gain, self.integral_gain, self.limit = float(gain), float(integral_gain), float(limit)
-        self.mass, self.window = float(mass), float(delay)
-        self.history: deque[tuple[np.ndarray, float]] = deque(maxlen=max(1, int(np.ceil(delay / period + 1.0))))
+        self.predictor = predictor
         self.reset()
 
     def reset(self) -> None:
         self.integral = np.zeros(2)
-        self.history.clear()
-
-    def predicted(self) -> np.ndarray:
-        """Velocity the P forces of the last ``delay`` add beyond the measurement [m/s] (x, y),
-        each force held for the cycle it was issued in."""
-        total, age = np.zeros(2), 0.0
-        for force, dt in reversed(self.history):
-            total += force * max(min(dt, self.window - age), 0.0)
-            age += dt
-        return total / self.mass
+        if self.predictor is not None:
+            self.predictor.reset()
 
     def update(self, v_ref, v, dt: float, integrate: bool = True) -> np.ndarray:
         """Force [N] (2,) along the body's x, y from the reference and measured velocities [m/s];
@@ -94,10 +84,10 @@ class VelocityFeedback:
             self.integral = np.clip(self.integral + self.integral_gain * error * dt, -self.limit, self.limit)
         else:
             self.integral[:] = 0.0
-        if self.window <= 0.0:
+        if self.predictor is None:
             return self.gain * error + self.integral
-        p_force = self.gain * (error - self.predicted())
-        self.history.append((p_force, dt))
+        p_force = self.gain * (error - self.predictor.correction())
+        self.predictor.record(p_force, dt)
         return p_force + self.integral
 
 

@@ -8,6 +8,7 @@ from mecant_body_ctrl import reference as R
 from mecant_body_ctrl.controller import BodyController, LegInput, Operator
 from mecant_config import kinematics as K
 from mecant_config import params
+from mecant_leg_ctrl.force_control import DeadTimePredictor
 
 
 def test_gravity_wrench_level_and_tilted():
@@ -57,7 +58,7 @@ def test_the_velocity_predictor_keeps_a_delayed_mass_loop_from_ringing():
     lag = round(delay / 0.001)
 
     def overshoot(predict: bool) -> float:
-        fb = R.VelocityFeedback(gain, 0.0, 0.0, mass, delay if predict else 0.0, dt)
+        fb = R.VelocityFeedback(gain, 0.0, 0.0, DeadTimePredictor(np.full(2, 1.0 / mass), delay, dt) if predict else None)
         v, force, seen, speeds = 0.0, [0.0] * lag, [0.0] * lag, []
         for k in range(int(6.0 / 0.001)):            # 1 kHz plant; the controller every body period
             if k % round(dt / 0.001) == 0:
@@ -68,7 +69,7 @@ def test_the_velocity_predictor_keeps_a_delayed_mass_loop_from_ringing():
             speeds.append(v)
         return max(speeds) / 0.1 - 1.0
     assert overshoot(True) < 0.15 < 0.3 < overshoot(False)          # 8 % and 36 %
-    still = R.VelocityFeedback(6000.0, 0.0, 0.0, mass, 0.0, dt)
+    still = R.VelocityFeedback(6000.0, 0.0, 0.0)
     assert still.update([0.1, 0.0, 0.0], [0.04, 0.0], dt)[0] == 6000.0 * 0.06     # no delay: as it was
 
 

@@ -32,6 +32,11 @@ def delays(delay: float, hops=HOPS) -> dict[str, float]:
     return {f'transport.{h}_delay': delay for h in hops}
 
 
+def transport_delay(p: dict, hops) -> float:
+    """The configured transport of ``hops`` in a row [s]: each hop's delay plus half its jitter (its mean)."""
+    return sum(p[f'transport.{h}_delay'] + 0.5 * p[f'transport.{h}_jitter'] for h in hops)
+
+
 def to_ns(seconds: float) -> int:
     """Seconds -> integer nanoseconds (rounded)."""
     return int(round(seconds * NS))

@@ -17,6 +17,8 @@ from collections import deque
 
 import numpy as np
 
+from mecant_config.timing import transport_delay
+
 __all__ = ['estimate_force', 'interpolate_gain', 'performance_index', 'ForceController', 'LoadAdaptivePI',
            'DeadTimePredictor', 'make_predictor',
            'ComplianceController', 'FuzzyController', 'HybridController', 'FrictionFeedforward',
@@ -58,36 +60,39 @@ class ForceController:
 
 
 class DeadTimePredictor:
-    """Smith predictor of the force the valves are already making (Eq. 70, F = K_fm/s U).
+    """Smith predictor of what the commands still in transit make: here the force the valves are
+    already making (Eq. 70, F = K_fm/s U); the body's velocity loop uses it too
+    (:class:`mecant_body_ctrl.reference.VelocityFeedback`, F/M s).
 
     A servo instant sees the pressures of ``sensor_delay`` ago, and its voltage
     reaches the valve ``valve_delay`` later: what the voltages of the last
-    ``sensor_delay + valve_delay`` add to the force is not in the estimate yet.
+    ``window`` (the two together) add to the force is not in the estimate yet.
     With the P part of the voltage (the integral holds the force where it is)
     and the integrator's rate ``K_fm`` per axis [N/(V s)], :meth:`correction`
     is that force; the controller closes its loop on estimate + correction, as
-    if there were no transport between it and the leg. Without delay it is 0.
+    if there were no transport between it and the leg. Each command counts for
+    the span it was issued for (the ``period`` unless :meth:`record` is told).
     """
 
-    def __init__(self, rate, sensor_delay: float, valve_delay: float, period: float):
+    def __init__(self, rate, window: float, period: float):
         self.rate = np.asarray(rate, float)
-        self.window, self.period = sensor_delay + valve_delay, period
-        self.history: deque[np.ndarray] = deque(maxlen=max(1, math.ceil(self.window / period - 1e-9)))
+        self.window, self.period = window, period
+        self.history: deque[tuple[np.ndarray, float]] = deque(maxlen=math.ceil(self.window / period - 1e-9) + 1)
 
     def reset(self) -> None:
         self.history.clear()
 
     def correction(self) -> np.ndarray:
         """Force the last ``window`` of voltages adds beyond the estimate [N] (per axis)."""
-        total = np.zeros_like(self.rate)
-        for j, p_part in enumerate(reversed(self.history), start=1):   # issued j periods ago
-            overlap = min(self.window - (j - 1) * self.period, self.period)
-            total += self.rate * p_part * max(overlap, 0.0)
+        total, age = np.zeros_like(self.rate), 0.0
+        for p_part, span in reversed(self.history):                     # issued ``age`` ago
+            total += self.rate * p_part * max(min(self.window - age, span), 0.0)
+            age += span
         return total
 
-    def record(self, p_part) -> None:
-        """The P part of the voltage just sent."""
-        self.history.append(np.array(p_part, float))
+    def record(self, p_part, span: float | None = None) -> None:
+        """The P part of the voltage just sent, counting for ``span`` [s] (default: the period)."""
+        self.history.append((np.array(p_part, float), self.period if span is None else float(span)))
 
 
 class LoadAdaptivePI(ForceController):
@@ -306,12 +311,11 @@ def make_predictor(p: dict, axes=(0, 1, 2)) -> DeadTimePredictor | None:
     """The :class:`DeadTimePredictor` for the configured leg-side transport (``transport.sensor_delay``
     and ``valve_delay``, each with half its jitter); None without delay or with
     ``leg_control.predictor_rate`` zero."""
-    t = 'transport.'
-    delays = [p[t + k + '_delay'] + 0.5 * p[t + k + '_jitter'] for k in ('sensor', 'valve')]
+    window = transport_delay(p, ('sensor', 'valve'))
     rate = np.asarray(p['leg_control.predictor_rate'], float)[list(axes)]
-    if sum(delays) <= 0.0 or not np.any(rate):
+    if window <= 0.0 or not np.any(rate):
         return None
-    return DeadTimePredictor(rate, *delays, p['leg_control.servo_period'])
+    return DeadTimePredictor(rate, window, p['leg_control.servo_period'])
 
 
 def make_feedforward(p: dict, axes=(0, 1, 2)) -> FrictionFeedforward:

@@ -150,7 +150,7 @@ def test_every_controller_is_built_from_the_parameters(kind):
 
 
 def test_predictor_adds_what_the_voltages_in_transit_make():
-    pr = F.DeadTimePredictor([1e5], sensor_delay=0.02, valve_delay=0.04, period=0.04)   # 1.5 periods in transit
+    pr = F.DeadTimePredictor([1e5], window=0.02 + 0.04, period=0.04)   # 1.5 periods in transit
     pr.record([0.1])
     pr.record([0.2])
     # the newest P part for a whole period, the one before for the half period left of the window
