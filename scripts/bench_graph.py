@@ -8,7 +8,9 @@
 The graph runs in lockstep as fast as it goes, in one process (the CPU of
 each node is the time spent in its callbacks) and with one OS process per
 node (CPU read from /proc); ``--busy-core`` keeps one core busy with a spin
-loop meanwhile, as another job on the machine would. Latency: wall time from
+loop meanwhile, as another job on the machine would. In one process it also
+counts the messages the subscriptions take per simulated second (of them
+``/clock`` and the truth for the digest). Latency: wall time from
 a sensor sample leaving the simulator to the arrival of the first valve
 command computed after it. The last lines are ``real-time factor, MODE: X``.
 
@@ -33,26 +35,32 @@ import time
 import numpy as np
 
 
-def wrap_callbacks(node, bucket: dict):
-    """Accumulate the wall time of every callback of ``node`` into ``bucket[node name]``."""
+def wrap_callbacks(node, bucket: dict, served: dict):
+    """Accumulate the wall time of every callback of ``node`` into ``bucket[node name]`` and count
+    the messages its subscriptions take in ``served[topic]``."""
     name = node.get_name()
     bucket.setdefault(name, 0.0)
 
-    def timed(fn):
+    def timed(fn, topic=None):
         def inner(*a, **k):
             t0 = time.perf_counter()
+            if topic is not None:
+                served[topic] = served.get(topic, 0) + 1
             try:
                 return fn(*a, **k)
             finally:
                 bucket[name] += time.perf_counter() - t0
         return inner
-    for entity in [*node.subscriptions, *node.timers, *node.services]:
+    for sub in node.subscriptions:
+        sub.callback = timed(sub.callback, sub.topic_name)
+    for entity in [*node.timers, *node.services]:
         entity.callback = timed(entity.callback)
 
 
 def in_process(args):
     from mecant_bringup.graph import MachineGraph
     cpu: dict[str, float] = {}
+    served: dict[str, int] = {}
     lat: list[float] = []
     with MachineGraph(args.scenario) as g:
         sim = g.sim
@@ -76,7 +84,7 @@ def in_process(args):
                 leg = int(s.topic_name.split('_')[1].split('/')[0])
                 s.callback = (lambda m, leg=leg: valve(leg, m))
         for n in g.nodes:
-            wrap_callbacks(n, cpu)
+            wrap_callbacks(n, cpu, served)
         orig_tick = sim.tick
 
         def tick():                                      # the physics stepper's timer is created later
@@ -90,7 +98,12 @@ def in_process(args):
         for k in cpu:
             cpu[k] = 0.0
         lat.clear()
+        served.clear()
         wall = g.run(args.seconds)
+    rate = lambda pick: sum(c for t, c in served.items() if pick(t)) / args.seconds  # noqa: E731
+    print(f'messages taken by subscriptions: {rate(lambda t: True):.0f} per simulated second '
+          f'({rate(lambda t: t == "/clock"):.0f} of them /clock, {rate(lambda t: t.startswith("/sim/truth")):.0f} '
+          'truth for the digest)')
     return wall, cpu, lat
 
 
@@ -151,43 +164,56 @@ def proc_cpu(pid: int) -> float:
 
 
 def multi_process(args):
+    """The graph with one process per node; the probe here (on sim time, served by an EventsExecutor:
+    a SingleThreadedExecutor's wait set alone would take a fifth of a core from the graph) reads the
+    sensor -> valve latency of leg 1."""
+    import bisect
+
     import rclpy
+    from rclpy.experimental import EventsExecutor
     from rclpy.node import Node
     from rclpy.parameter import Parameter
     from rclpy.qos import qos_profile_sensor_data
 
     from mecant_bringup.processes import start_graph, stop_graph
+    from mecant_config.timing import stamp_ns
     from mecant_msgs.msg import LegSensors, ValveCommand
     graph, domain = start_graph(args.scenario, args.seconds + 3.0, real_time_factor=0.0, quiet=True)
     names = list(graph)
     procs = list(graph.values())
     rclpy.init(domain_id=domain)
     node = Node('bench_probe', parameter_overrides=[Parameter('use_sim_time', value=True)])
-    sent: dict[float, float] = {}
+    executor = EventsExecutor()
+    executor.add_node(node)
+    stamps: list[int] = []                               # sensor samples heard [ns], in order
+    heard: list[float] = []                              # and when (wall)
     lat: list[float] = []
-    node.create_subscription(LegSensors, 'leg_1/sensors', lambda m: sent.setdefault(
-        m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, time.perf_counter()), qos_profile_sensor_data)
+
+    def on_sensors(m):
+        stamps.append(stamp_ns(m.header.stamp))
+        heard.append(time.perf_counter())
 
     def on_valve(m):
-        stamp = m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
-        earlier = [t for t in sent if t <= stamp + 1e-9]
-        if earlier:
-            lat.append(time.perf_counter() - sent[max(earlier)])
+        k = bisect.bisect_right(stamps, stamp_ns(m.header.stamp))
+        if k:
+            lat.append(time.perf_counter() - heard[k - 1])
+    node.create_subscription(LegSensors, 'leg_1/sensors', on_sensors, qos_profile_sensor_data)
     node.create_subscription(ValveCommand, 'leg_1/valve_command', on_valve, 10)
     clock = lambda: node.get_clock().now().nanoseconds * 1e-9  # noqa: E731
     try:
         deadline = time.monotonic() + 60
         while clock() < 2.0 and time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            executor.spin_once(timeout_sec=0.05)
         cpu0 = {n: proc_cpu(p.pid) for n, p in zip(names, procs)}
         lat.clear()
         t0, w0 = clock(), time.monotonic()
         while clock() < t0 + args.seconds and time.monotonic() < w0 + 4 * args.seconds + 30:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            executor.spin_once(timeout_sec=0.05)
         sim_s, wall = clock() - t0, time.monotonic() - w0
         cpu = {n: proc_cpu(p.pid) - cpu0[n] for n, p in zip(names, procs)}
     finally:
         stop_graph(graph)
+        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
     return wall * args.seconds / max(sim_s, 1e-9), cpu, lat

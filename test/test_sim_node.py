@@ -2,6 +2,7 @@
 import math
 
 import pytest
+from rclpy.parameter import Parameter
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
@@ -44,6 +45,18 @@ def rig(mecant_clocked_nodes):
     g.spin_until(lambda: io.count_publishers('/clock') > 0, 2.0)
     return g, node, io, got, valves, advance
 
+
+
+@pytest.mark.parametrize('lockstep, per_second', [(False, 200), (True, 100)])
+def test_clock_comes_every_clock_period_on_timers_and_with_the_samples_in_the_lockstep(
+        mecant_clocked_nodes, lockstep, per_second):
+    node = mecant_clocked_nodes.add(SimulatorNode(context=mecant_clocked_nodes.context,
+                                                  parameter_overrides=[Parameter('lockstep', value=lockstep)]))
+    stamps = []
+    node.clock_pub.publish = lambda m: stamps.append(m.clock.sec * 10**9 + m.clock.nanosec)
+    node.advance(0.2)
+    period = round(1e9 / per_second)      # the lockstep's first sample is at one sample period
+    assert stamps == list(range(period if lockstep else 0, 200_000_000, period))
 
 def test_clock_sensors_imu_and_truth_are_published(rig):
     g, node, io, got, valves, advance = rig

@@ -315,7 +315,8 @@
       # PyBullet simulator (mecant_sim.simulation); sensor noise from a seeded generator
       physics_period: 0.001        # [s] physics and hydraulics step (>= 1 kHz)
       sensor_period: 0.01          # [s] sensors at 100 Hz (the leg computer sampled every 10 ms, 5.2)
-      clock_period: 0.005          # [s] /clock publishing interval (timers follow it; the lockstep does not)
+      clock_period: 0.005          # [s] /clock publishing interval (timers follow it; in the lockstep /clock comes
+                                   # with the sensor samples only)
       valve_timeout: 0.1           # [s] a valve whose command is older than this closes
       valve_delay: 0.01            # [s] radial and rotary valves are written 10 ms after the vertical (1.2.2)
       inclinometer_time_constant: 0.3   # [s] damping of the inclinometer (4.1.3). est.

@@ -195,13 +195,17 @@ class SimulatorNode(Node):
 
     # -- stepping -----------------------------------------------------------
     def _publish_instant(self) -> None:
-        """/clock when due, and at a sample instant the sensors, the truth and the hook (once each)."""
+        """/clock when due, and at a sample instant the sensors, the truth and the hook (once each).
+
+        In the lockstep nothing computes from /clock (every input carries its
+        instant), so it comes with the samples only: between them it would
+        only be delivered to every node."""
         t = self.sim.t_ns
         if t == self._published:
             return
         self._published = t
         k = self.sample.index(t)
-        if k is None and t % self.clock_ns:
+        if k is None and (self.lockstep or t % self.clock_ns):
             return
         stamp = time_msg(t)
         self._clock_msg.clock = stamp
