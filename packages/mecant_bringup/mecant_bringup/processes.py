@@ -115,11 +115,13 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
         from .view import start_view
         bridge = start_view(node, P.load(overrides=overrides), run.scenario, view)
     start = time.monotonic()
+    shown = -1.0
     try:
         while driver.t < duration and procs['sim'].poll() is None:
             ex.spin_once(timeout_sec=0.1)
-            if progress is not None:
+            if progress is not None and driver.t >= shown + 0.05:     # as often as the graph's on_tick
                 progress(driver.t)
+                shown = driver.t
         end = time.monotonic() + 2.0     # the last truth messages on their way
         while digest.samples < driver.sample.last(to_ns(duration)) // driver.sample.period and time.monotonic() < end:
             ex.spin_once(timeout_sec=0.05)
