@@ -228,9 +228,10 @@ def killed_joystick(held: float = 2.0) -> dict:
             raise RuntimeError('the graph did not come up')
         pub = probe.node.create_publisher(Joy, 'joy', 10)
         probe.spin_for(held, lambda: pub.publish(Joy(axes=[0.0] * 4, buttons=[0, 0, 0, 0, 1])))
-        seen_held = bool(probe.body and probe.body[-1][2])
         t_last = probe.now
-        probe.spin_until(lambda: probe.body and probe.now > t_last and not probe.body[-1][2], 10)
+        probe.spin_until(lambda: probe.body and probe.body[-1][0] > t_last and not probe.body[-1][2], 10)
+        # the body's states answer instants a little behind the truth: judged by their stamps, once in
+        seen_held = next((d for t, _, d in reversed(probe.body) if t <= t_last), False)
         released = next((t for t, _, d in probe.body if t >= t_last and not d), math.inf)
         return {'held': seen_held, 'released_after': released - t_last}
     return _with_graph(experiment)
