@@ -36,6 +36,12 @@ def test_the_grid_is_runs_by_variants_by_parameter_sets_by_seeds():
     assert dict(cases[0].overrides) == {'body_control.leg_mode': 'support'}
 
 
+@pytest.mark.parametrize('path', sorted((ROOT / 'campaigns').glob('*.yaml')), ids=lambda p: p.stem)
+def test_every_shipped_campaign_file_loads_and_names_its_cases(path):
+    cases = C.expand(C.load_campaign(path))
+    assert cases and len({k.key for k in cases}) == len(cases)
+
+
 @pytest.mark.parametrize('bad, named', [
     ({'runs': ['walk_nowhere']}, 'walk_nowhere'),
     ({'seeds': -1}, 'seeds'),
