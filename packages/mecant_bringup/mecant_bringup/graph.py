@@ -35,7 +35,9 @@ from .digest import listen
 from .driver import RunDriver
 from .runs import Run
 
-__all__ = ['MachineGraph', 'record_run', 'lockstep_parameters']
+__all__ = ['MachineGraph', 'record_run', 'lockstep_parameters', 'PROGRESS_PERIOD']
+
+PROGRESS_PERIOD = 0.05      # [s of sim time] between a run's progress calls, in one process or in processes
 
 
 def _sim_time() -> list[Parameter]:
@@ -95,7 +97,7 @@ class MachineGraph:
         return self.sim.sim.t
 
     def run(self, duration: float, real_time_factor: float = 0.0, on_tick: Callable[[float], None] | None = None,
-            tick_period: float = 0.05) -> float:
+            tick_period: float = PROGRESS_PERIOD) -> float:
         """Simulate ``duration`` s; ``on_tick(t)`` is called about every ``tick_period`` sim seconds.
 
         Returns the wall time it took.
@@ -155,7 +157,7 @@ def record_run(run, bag, duration: float | None = None, *, seed: int = 0, gui: b
             from .view import start_view
             bridge = start_view(g.helper('view'), P.load(overrides=overrides), run.scenario, view)
         try:
-            wall = g.run(duration or run.duration, real_time_factor, on_tick=progress, tick_period=0.05)
+            wall = g.run(duration or run.duration, real_time_factor, on_tick=progress)
         finally:
             if recorder is not None:
                 recorder.close()

@@ -98,6 +98,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     from mecant_config import params as P
     from .digest import listen
     from .driver import RunDriver
+    from .graph import PROGRESS_PERIOD
     from .recorder import BagRecorder
     duration = duration or run.duration
     procs, domain = start_graph(run.scenario, duration + 0.5, seed=seed, real_time_factor=real_time_factor, gui=gui,
@@ -119,7 +120,7 @@ def record_processes(run, bag, duration: float | None = None, *, seed: int = 0, 
     try:
         while driver.t < duration and procs['sim'].poll() is None:
             ex.spin_once(timeout_sec=0.1)
-            if progress is not None and driver.t >= shown + 0.05:     # as often as the graph's on_tick
+            if progress is not None and driver.t >= shown + PROGRESS_PERIOD:
                 progress(driver.t)
                 shown = driver.t
         end = time.monotonic() + 2.0     # the last truth messages on their way
