@@ -8,4 +8,6 @@ seeds: 3
 parameters:
   - {name: configured, set: {}}
   - {name: rules_alone, set: {body_control.altitude_stiffness: 0.0, body_control.altitude_damping: 0.0,
-                              body_control.attitude_stiffness: [0.0, 0.0], body_control.attitude_damping: [0.0, 0.0]}}
+                              body_control.attitude_stiffness: [0.0, 0.0], body_control.attitude_damping: [0.0, 0.0],
+                              body_control.attitude_stiffness_4: [0.0, 0.0],
+                              body_control.attitude_damping_4: [0.0, 0.0]}}

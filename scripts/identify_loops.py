@@ -11,7 +11,8 @@ sine on one axis (``mecant_bringup.loops.identify``, offline runner), and
 prints the loop gain's margins as the loop runs (every term: stiffness,
 damping and the thesis's rules) and those of the stiffness and damping terms
 alone on the identified plant. ``--design`` then chooses the stiffness and
-damping of each axis on the identified plants: the largest loop gain at the
+damping of each axis on the identified plants (roll and pitch: a pair on
+four supporting legs and one on five and six): the largest loop gain at the
 lowest frequency whose margins are at least 45 deg and 6 dB (plus 1 dB for
 the identification) in every configuration, and prints them with their
 predicted margins. The goal: >= 45 deg and >= 6 dB at 0 and 20 ms.
@@ -40,14 +41,22 @@ from mecant_config.timing import delays as hop_delays
 GOAL_PM, GOAL_GM, SLACK = 45.0, 6.0, 1.0
 
 
-def gains(p: dict, axis: str) -> tuple[float, float]:
-    """The loop's (stiffness, damping): for the velocity loop (integral gain, P gain)."""
+def gains(p: dict, axis: str, legs: int = 6) -> tuple[float, float]:
+    """The loop's (stiffness, damping) on ``legs`` supporting legs (the attitude's own pair on four,
+    ``Posture.attitude_gains``): for the velocity loop (integral gain, P gain)."""
     if axis == 'velocity':
         return p['body_control.velocity_integral_gain'], p['body_control.velocity_gain']
     if axis == 'altitude':
         return p['body_control.altitude_stiffness'], p['body_control.altitude_damping']
-    k = 0 if axis == 'roll' else 1
-    return p['body_control.attitude_stiffness'][k], p['body_control.attitude_damping'][k]
+    k, suffix = (0 if axis == 'roll' else 1), ('_4' if legs <= 4 else '')
+    return p[f'body_control.attitude_stiffness{suffix}'][k], p[f'body_control.attitude_damping{suffix}'][k]
+
+
+def group(axis: str, legs: int) -> str:
+    """The plants one pair of gains serves: the attitude's on four legs, or on more; the others' on all."""
+    if axis in ('roll', 'pitch'):
+        return f'{axis} on four legs' if legs <= 4 else f'{axis} on five and six legs'
+    return axis
 
 
 def rate(p: dict, axis: str, r, damping: float) -> np.ndarray | float:
@@ -71,10 +80,10 @@ def ok(m: dict, slack: float = 0.0) -> bool:
         (math.isnan(m['gain_margin']) or m['gain_margin'] >= GOAL_GM + slack)
 
 
-def design(p: dict, axis: str, plants: list) -> tuple[float, float, list[dict]] | None:
+def design(p: dict, axis: str, legs: int, plants: list) -> tuple[float, float, list[dict]] | None:
     """Stiffness and damping on a grid: margins met in every configuration (with slack), then the
     largest loop gain at the lowest identified frequency."""
-    k0, d0 = gains(p, axis)
+    k0, d0 = gains(p, axis, legs)
     best = None
     for ks, ds in itertools.product(np.geomspace(0.1, 4.0, 25), np.geomspace(0.05, 3.0, 25)):
         k, d = k0 * ks, d0 * ds
@@ -102,7 +111,7 @@ def main() -> int:
     supports = [() if s == 'none' else tuple(int(i) for i in s.split('+')) for s in args.lifted.split(',')]
     axes = args.axes.split(',')
     cache = pickle.loads(args.cache.read_bytes()) if args.cache and args.cache.exists() else {}
-    plants: dict[str, list] = {a: [] for a in axes}
+    plants: dict[str, tuple[str, int, list]] = {}   # one pair's group: its axis, legs, plants
     failed = 0
     for delay, lifted in itertools.product(delays, supports):
         p = P.load(overrides={**overrides, **hop_delays(delay)})
@@ -117,24 +126,25 @@ def main() -> int:
                     args.cache.write_bytes(pickle.dumps(cache))
             r = cache[key]
             r.round_trip = velocity_loop_delay(p)
-            plants[axis].append(r)
-            k, d = gains(p, axis)
+            legs = 6 - len(lifted)
+            plants.setdefault(group(axis, legs), (axis, legs, []))[2].append(r)
+            k, d = gains(p, axis, legs)
             run = L.margins(r.f, r.loop)
             lin = L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r, d)))
             failed += not ok(run)
-            legs = 6 - len(lifted)
             print(f'{axis:8s} {legs} legs {1e3 * delay:4.0f} ms  as it runs: {fmt(run)}')
             alone = 'P and walk mode\'s integral' if axis == 'velocity' else 'stiffness and damping alone'
             print(f'{"":8s} {"":6s} {"":7s} {alone}: {fmt(lin)}')
     p = P.load(overrides=overrides)
     if args.design:
-        for axis in axes:
-            got = design(p, axis, plants[axis])
+        for name, (axis, legs, rs) in plants.items():
+            got = design(p, axis, legs, rs)
             if got is None:
-                print(f'{axis}: no stiffness and damping on the grid meets the margins in every configuration')
+                print(f'{name}: no stiffness and damping on the grid meets the margins in every configuration')
                 continue
             k, d, ms = got
-            print(f'{axis}: stiffness {k:.4g}, damping {d:.4g} (now {gains(p, axis)[0]:.4g}, {gains(p, axis)[1]:.4g})')
+            k0, d0 = gains(p, axis, legs)
+            print(f'{name}: stiffness {k:.4g}, damping {d:.4g} (now {k0:.4g}, {d0:.4g})')
             for m in ms:
                 print(f'    {fmt(m)}')
     print(f'margins goal (>= {GOAL_PM:g} deg, >= {GOAL_GM:g} dB) {"met" if not failed else f"missed in {failed}"} '

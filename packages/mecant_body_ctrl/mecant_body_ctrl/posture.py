@@ -4,7 +4,8 @@ roll and pitch torques about the body axes (Eq. 23-24). No rclpy.
 The thesis's rules (:class:`~mecant_body_ctrl.reference.RuleController`, one
 set per number of supporting legs) act every ``body_control.rule_period``;
 a stiffness on the error and a rate damping act every body cycle (the rules
-alone limit-cycle on this machine, docs/CLOSED_LOOP.md). The altitude is
+alone limit-cycle on this machine, docs/CLOSED_LOOP.md), the attitude's with
+a pair of their own on four supporting legs. The altitude is
 over the supporting feet, so a new support set moves it at once: its rates
 restart then, and the spring's target ramps from where the body is towards
 the reference at ``max_speed[z]``. While it ramps to a reference the operator
@@ -90,6 +91,13 @@ class Posture:
         corr = np.zeros(6)
         corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - altitude)
                     - self.p[bc + 'altitude_damping'] * self._alt_rate) * up
-        corr[3:5] = (self._rule_out[1:] - np.asarray(self.p[bc + 'attitude_stiffness']) * np.array([roll, pitch])
-                     - np.asarray(self.p[bc + 'attitude_damping']) * gyro[:2])
+        stiffness, damping = self.attitude_gains(len(support))
+        corr[3:5] = self._rule_out[1:] - stiffness * np.array([roll, pitch]) - damping * gyro[:2]
         return corr
+
+    def attitude_gains(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The roll and pitch (stiffness, damping) on ``n`` supporting legs: the ``_4`` pair on four
+        (the four-leg plant has the least gain margin, docs/CLOSED_LOOP.md "Margins"), else the pair."""
+        suffix = '_4' if n <= 4 else ''
+        return (np.asarray(self.p[f'body_control.attitude_stiffness{suffix}']),
+                np.asarray(self.p[f'body_control.attitude_damping{suffix}']))

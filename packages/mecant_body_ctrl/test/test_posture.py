@@ -37,6 +37,16 @@ def test_a_small_tilt_inside_the_dead_zone_is_met_by_stiffness_and_damping_alone
     assert post.states == (0, 0, 0)                              # RULE_IDLE on every axis
 
 
+def test_four_supporting_legs_take_the_attitude_pair_of_their_own():
+    p = {**P, 'body_control.attitude_stiffness_4': [1.5e5, 4.0e4], 'body_control.attitude_damping_4': [800.0, 2e3]}
+    roll, pitch, gyro = 0.004, -0.003, (0.01, -0.02, 0.0)        # inside the rules' dead zone
+    for support, suffix in (([1, 2, 4, 5], '_4'), ([1, 2, 3, 4, 5], ''), (SIX, '')):
+        w = cycles(Posture(p), 1, altitude=0.61, reference=0.61, roll=roll, pitch=pitch, gyro=gyro, support=support)[0]
+        k = np.array(p[f'body_control.attitude_stiffness{suffix}'])
+        c = np.array(p[f'body_control.attitude_damping{suffix}'])
+        assert w[3:5] == pytest.approx(-k * [roll, pitch] - c * np.array(gyro[:2]), rel=1e-9), support
+
+
 def test_a_new_support_set_restarts_the_altitude_rate_without_a_kick():
     post = Posture(P)
     cycles(post, 10, altitude=0.61, reference=0.61)

@@ -193,6 +193,10 @@ SCHEMA: dict[str, Spec] = {
                                           read_only=False),
     'body_control.attitude_stiffness': _l('roll, pitch error stiffness added to the rule torques [N m/rad]', 2, 0.0,
                                           1e7, read_only=False),
+    'body_control.attitude_damping_4': _l('roll, pitch rate damping on four supporting legs [N m s/rad]', 2, 0.0,
+                                          1e6, read_only=False),
+    'body_control.attitude_stiffness_4': _l('roll, pitch error stiffness on four supporting legs [N m/rad]', 2,
+                                            0.0, 1e7, read_only=False),
     'body_control.sinkage_limit': _f('most sinkage of one supporting foot the altitude counts [m] (soft soil); '
                                      '0 = altitude over the feet as they are (4.1.3)', 0.0, 0.5),
     'body_control.sinkage_deadband': _f('sinkage estimate not counted: what it reads on rigid ground [m]', 0.0, 0.2),
