@@ -88,7 +88,7 @@ def test_standing_still_the_body_stays_within_its_band(lifted, limit, delays):
 
 def test_four_legs_on_a_fork_stand_still_one_second_after_the_support_changed():
     """support_release's stance: legs 3 and 6 asked up at 0.3 s, before the machine has settled
-    (they leave the support at about 0.6 s), leg 2 on the fork: 0.6 mm (docs/CLOSED_LOOP.md)."""
+    (they leave the support at about 0.6 s), leg 2 on the fork: 0.4 mm (docs/CLOSED_LOOP.md)."""
     assert altitude_spread({}, (3, 6), seconds=2.0, scenario='forklift', lift_at=0.3, after=1.3) <= 0.005
 
 
@@ -100,6 +100,19 @@ def test_the_altitude_and_pitch_loops_have_their_margins(axis, lifted):
     r = L.identify(P.load(), axis, legs_lifted=lifted, freqs=(0.45, 0.6, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.2, 4.0))
     m = L.margins(r.f, r.loop)
     assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m
+
+
+def test_on_four_legs_the_roll_s_own_pair_keeps_its_margins_behind_20_ms_per_hop():
+    """The four-leg roll loop at 20 ms per hop, as it runs, around its phase crossover (3.2 Hz) and
+    the oil mode's crossover (5 Hz): >= 45 deg and >= 6 dB; the five- and six-leg pair (stiffer) on
+    the same plant has less than 6 dB (4.6 dB on its own plant, docs/CLOSED_LOOP.md)."""
+    p = P.load(overrides=DELAYED)
+    r = L.identify(p, 'roll', legs_lifted=(3, 4), freqs=(2.0, 2.5, 3.2, 4.0, 5.0, 6.3))
+    m = L.margins(r.f, r.loop)
+    assert m['phase_margin'] >= 45.0 and m['gain_margin'] >= 6.0, m
+    k, d = p['body_control.attitude_stiffness'][0], p['body_control.attitude_damping'][0]
+    one_pair = L.margins(r.f, L.linear_loop(r, k, d))
+    assert one_pair['gain_margin'] < 6.0, one_pair
 
 
 def test_the_velocity_loop_is_the_body_mass_behind_its_p_term():

@@ -230,8 +230,12 @@
       altitude_stiffness: 50000.0 # [N/m] altitude error stiffness
       attitude_stiffness: [200000.0, 49000.0]  # [N m/rad] roll, pitch error stiffness (pitch: --design over
                                   # six and four legs at 0 and 20 ms per hop)
-      attitude_damping_4: [1000.0, 2500.0]     # ... on four supporting legs
-      attitude_stiffness_4: [200000.0, 49000.0]
+      # On four supporting legs (the least margin): --design's roll stiffness over the four-leg plants at
+      # 0 and 20 ms; its margins hardly depend on the damping (7.5 dB at 0, 7.0 at 1 kN m s/rad), so
+      # that is walking's: 30 seeds of walk_hole and walk_turn slip less with 250 than with 1 000
+      # (campaigns/roll_gains.yaml). The pitch as on five and six.
+      attitude_damping_4: [250.0, 2500.0]
+      attitude_stiffness_4: [150000.0, 49000.0]
       sinkage_limit: 0.3          # [m] the force schemes hold the altitude over the surface where the feet landed,
                                   # not over the feet sunk since (body_ctrl sinkage.py); at most this per foot.
                                   # 0 = over the feet (4.1.3): on walk_soft the body went down with them
