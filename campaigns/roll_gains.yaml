@@ -1,6 +1,6 @@
 # The roll loop's stiffness and damping on four supporting legs, on the two runs that load the roll most,
 # thirty seeds each (sensor noise and the heightfield's bumps), 0 ms per hop:
-#   configured: 150 kN m/rad and 250 N m s/rad on four legs, 200 kN m/rad and 1.0 kN m s/rad on five and six;
+#   configured: 150 kN m/rad on four legs, 200 kN m/rad on five and six, 1.0 kN m s/rad on every support;
 #   one_pair:   200 kN m/rad and 1.0 kN m s/rad on every support;
 #   design:     the pair identify_loops.py --design chose over all four roll plants (150, 1.08) on every support.
 #   python scripts/campaign.py campaigns/roll_gains.yaml      -> out/campaigns/roll_gains/

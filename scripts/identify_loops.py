@@ -15,7 +15,8 @@ damping of each axis on the identified plants (roll and pitch: a pair on
 four supporting legs and one on five and six): the largest loop gain at the
 lowest frequency whose margins are at least 45 deg and 6 dB (plus 1 dB for
 the identification) in every configuration, and prints them with their
-predicted margins. The goal: >= 45 deg and >= 6 dB at 0 and 20 ms.
+predicted margins. The goal: >= 45 deg and >= 6 dB at 0 and 20 ms (the
+posture loops and the velocity loop are counted apart).
 
 The velocity loop (motion mode at a standstill, the x force excited) runs
 with its P term alone; its "stiffness and damping" are walk mode's integral
@@ -112,7 +113,7 @@ def main() -> int:
     axes = args.axes.split(',')
     cache = pickle.loads(args.cache.read_bytes()) if args.cache and args.cache.exists() else {}
     plants: dict[str, tuple[str, int, list]] = {}   # one pair's group: its axis, legs, plants
-    failed = 0
+    missed = {'posture': [0, 0], 'velocity': [0, 0]}   # loops missing the goal, loops
     for delay, lifted in itertools.product(delays, supports):
         p = P.load(overrides={**overrides, **hop_delays(delay)})
         for axis in axes:
@@ -131,7 +132,9 @@ def main() -> int:
             k, d = gains(p, axis, legs)
             run = L.margins(r.f, r.loop)
             lin = L.margins(r.f, L.linear_loop(r, k, d, rate(p, axis, r, d)))
-            failed += not ok(run)
+            kind = missed['velocity' if axis == 'velocity' else 'posture']
+            kind[0] += not ok(run)
+            kind[1] += 1
             print(f'{axis:8s} {legs} legs {1e3 * delay:4.0f} ms  as it runs: {fmt(run)}')
             alone = 'P and walk mode\'s integral' if axis == 'velocity' else 'stiffness and damping alone'
             print(f'{"":8s} {"":6s} {"":7s} {alone}: {fmt(lin)}')
@@ -147,8 +150,10 @@ def main() -> int:
             print(f'{name}: stiffness {k:.4g}, damping {d:.4g} (now {k0:.4g}, {d0:.4g})')
             for m in ms:
                 print(f'    {fmt(m)}')
-    print(f'margins goal (>= {GOAL_PM:g} deg, >= {GOAL_GM:g} dB) {"met" if not failed else f"missed in {failed}"} '
-          f'of {len(delays) * len(supports) * len(axes)} loops as they run')
+    for kind, (n, total) in missed.items():
+        if total:
+            print(f'margins goal (>= {GOAL_PM:g} deg, >= {GOAL_GM:g} dB) in the {kind} loops as they run: '
+                  f'{"met in all" if not n else f"missed in {n} of"} {total}')
     return 0
 
 

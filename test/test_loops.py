@@ -88,7 +88,7 @@ def test_standing_still_the_body_stays_within_its_band(lifted, limit, delays):
 
 def test_four_legs_on_a_fork_stand_still_one_second_after_the_support_changed():
     """support_release's stance: legs 3 and 6 asked up at 0.3 s, before the machine has settled
-    (they leave the support at about 0.6 s), leg 2 on the fork: 0.4 mm (docs/CLOSED_LOOP.md)."""
+    (they leave the support at about 0.6 s), leg 2 on the fork: 0.5 mm (docs/CLOSED_LOOP.md)."""
     assert altitude_spread({}, (3, 6), seconds=2.0, scenario='forklift', lift_at=0.3, after=1.3) <= 0.005
 
 

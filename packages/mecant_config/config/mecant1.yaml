@@ -230,11 +230,11 @@
       altitude_stiffness: 50000.0 # [N/m] altitude error stiffness
       attitude_stiffness: [200000.0, 49000.0]  # [N m/rad] roll, pitch error stiffness (pitch: --design over
                                   # six and four legs at 0 and 20 ms per hop)
-      # On four supporting legs (the least margin): --design's roll stiffness over the four-leg plants at
-      # 0 and 20 ms; its margins hardly depend on the damping (7.5 dB at 0, 7.0 at 1 kN m s/rad), so
-      # that is walking's: 30 seeds of walk_hole and walk_turn slip less with 250 than with 1 000
-      # (campaigns/roll_gains.yaml). The pitch as on five and six.
-      attitude_damping_4: [250.0, 2500.0]
+      # On four supporting legs (the least margin): the roll --design chose over the four-leg plants at
+      # 0 and 20 ms per hop identified with the five- and six-leg pair (147.5 kN m/rad, 1.078 kN m s/rad).
+      # The 20 ms walks are near their limits: less damping or more stiffness fails a cell
+      # (docs/CLOSED_LOOP.md, Margins). The pitch as on five and six.
+      attitude_damping_4: [1080.0, 2500.0]
       attitude_stiffness_4: [150000.0, 49000.0]
       sinkage_limit: 0.3          # [m] the force schemes hold the altitude over the surface where the feet landed,
                                   # not over the feet sunk since (body_ctrl sinkage.py); at most this per foot.
