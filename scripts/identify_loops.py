@@ -34,7 +34,7 @@ import sys
 import numpy as np
 
 from mecant_body_ctrl.controller import velocity_loop_delay
-from mecant_body_ctrl.posture import RATE_FILTER
+from mecant_body_ctrl.posture import RATE_FILTER, attitude_gains
 from mecant_bringup import loops as L
 from mecant_config import params as P
 from mecant_config.timing import delays as hop_delays
@@ -43,14 +43,15 @@ GOAL_PM, GOAL_GM, SLACK = 45.0, 6.0, 1.0
 
 
 def gains(p: dict, axis: str, legs: int = 6) -> tuple[float, float]:
-    """The loop's (stiffness, damping) on ``legs`` supporting legs (the attitude's own pair on four,
-    ``Posture.attitude_gains``): for the velocity loop (integral gain, P gain)."""
+    """The loop's (stiffness, damping) on ``legs`` supporting legs: for the velocity loop (integral
+    gain, P gain)."""
     if axis == 'velocity':
         return p['body_control.velocity_integral_gain'], p['body_control.velocity_gain']
     if axis == 'altitude':
         return p['body_control.altitude_stiffness'], p['body_control.altitude_damping']
-    k, suffix = (0 if axis == 'roll' else 1), ('_4' if legs <= 4 else '')
-    return p[f'body_control.attitude_stiffness{suffix}'][k], p[f'body_control.attitude_damping{suffix}'][k]
+    k = 0 if axis == 'roll' else 1
+    stiffness, damping = attitude_gains(p, legs)
+    return float(stiffness[k]), float(damping[k])
 
 
 def group(axis: str, legs: int) -> str:

@@ -18,9 +18,17 @@ import numpy as np
 
 from . import reference as R
 
-__all__ = ['Posture', 'RATE_FILTER']
+__all__ = ['Posture', 'RATE_FILTER', 'attitude_gains']
 
 RATE_FILTER = 0.3    # weight of a new finite difference in the altitude rate the damping takes
+
+
+def attitude_gains(p: dict, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The roll and pitch (stiffness, damping) on ``n`` supporting legs: the ``_4`` pair on four or
+    fewer (the four-leg roll plant has the least gain margin, docs/CLOSED_LOOP.md "Margins")."""
+    suffix = '_4' if n <= 4 else ''
+    return (np.asarray(p[f'body_control.attitude_stiffness{suffix}']),
+            np.asarray(p[f'body_control.attitude_damping{suffix}']))
 
 
 class Posture:
@@ -91,13 +99,6 @@ class Posture:
         corr = np.zeros(6)
         corr[:3] = (self._rule_out[0] + self.p[bc + 'altitude_stiffness'] * (self._alt_target - altitude)
                     - self.p[bc + 'altitude_damping'] * self._alt_rate) * up
-        stiffness, damping = self.attitude_gains(len(support))
+        stiffness, damping = attitude_gains(self.p, len(support))
         corr[3:5] = self._rule_out[1:] - stiffness * np.array([roll, pitch]) - damping * gyro[:2]
         return corr
-
-    def attitude_gains(self, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """The roll and pitch (stiffness, damping) on ``n`` supporting legs: the ``_4`` pair on four
-        (the four-leg plant has the least gain margin, docs/CLOSED_LOOP.md "Margins"), else the pair."""
-        suffix = '_4' if n <= 4 else ''
-        return (np.asarray(self.p[f'body_control.attitude_stiffness{suffix}']),
-                np.asarray(self.p[f'body_control.attitude_damping{suffix}']))

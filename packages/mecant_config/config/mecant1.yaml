@@ -243,7 +243,7 @@
       support_ramp_time: 0.3      # [s] a leg leaving the support is unloaded linearly over this time (4.4). est.
       support_thrust_exponent: 2.0  # [-] ... its horizontal force as w**this of the ramp's share w (controller._ramp):
                                   # thrust before weight. walk_flat's max F_t/F_n at 10 ms per hop, seeds 0-2:
-                                  # 0.25/0.27/0.24; with 1, 0.22/0.22/0.23 (docs/CLOSED_LOOP.md)
+                                  # 0.27/0.25/0.20; with 1, 0.22/0.23/0.23 (docs/CLOSED_LOOP.md)
       lift_height: 0.10           # [m] a lifted leg is raised this much above where it left the ground. est.
       attitude_fusion_time: 2.0   # [s] gyro + inclinometer complementary filter; 0 = inclinometer only (thesis)
       leg_mode: "support"         # support: all three actuators force-controlled (4.3); decomposed: vertical force,
