@@ -259,7 +259,7 @@
       velocity_integral_limit: 1000.0  # [N] clamp of that integral's force
       velocity_predictor: false   # true: behind transport delay the P term closes on the velocity plus what its forces
                                   # of the loop's round trip (command, valve, sensor, state hops) add to it, F dt / mass;
-                                  # margins at 20 ms met, but walk_flat slips more (docs/CLOSED_LOOP.md, Margins)
+                                  # margins at 20 ms met, walking no better (docs/CLOSED_LOOP.md, Margins)
       yaw_rate_gain: 3000.0       # [N m/(rad/s)] yaw rate feedback from the gyro, motion/walk. est.
       stabilising_gain: 5000.0     # [N/m] stabilising force towards the support polygon centre (4.3)
       stabilising_max: 1500.0      # [N] its cap
