@@ -94,8 +94,8 @@ def test_a_dask_cluster_gives_the_local_pools_table(tmp_path):
 
 
 def test_the_offline_runner_gives_the_graphs_metrics(tmp_path):
-    """Same truth bit for bit (scripts/check_repeatable.py); the bag's receive times shift the
-    controllers' samples by a few ms, so the figures agree to 1 %."""
+    """Same truth bit for bit (scripts/check_repeatable.py), read from the bag at its own instants;
+    the controllers' messages are at their receive times, a few ms off, so the figures agree to 1 %."""
     run = load_run('walk_soft')
     record_run(run, tmp_path / 'bag', 8.0)
     s = A.read_bag(tmp_path / 'bag')

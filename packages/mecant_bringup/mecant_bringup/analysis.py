@@ -64,6 +64,14 @@ def roll_pitch(q) -> tuple[float, float]:
     return roll, pitch
 
 
+def _instant(topic: str, stamp: int, msg) -> float:
+    """A message's time [s]: the simulator's truth at the instant it holds (its header stamp, as the
+    offline runner has it), everything else when the bag received it (``stamp`` [ns])."""
+    if 'sim/truth' in topic and hasattr(msg, 'header'):
+        return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+    return stamp * 1e-9
+
+
 def read_bag(path: str | pathlib.Path) -> Series:
     """The topics the metrics and plots need, from a rosbag2 bag (a directory) or split bags."""
     path = pathlib.Path(path)
@@ -81,7 +89,8 @@ def read_bag(path: str | pathlib.Path) -> Series:
                 counts[conn.topic] = counts.get(conn.topic, 0) + 1
                 if conn.topic.startswith(('/sim/truth', '/body', '/leg_', 'body', 'leg_', '/diagnostics')) or \
                         'leg_' in conn.topic:
-                    rows.setdefault(conn.topic, []).append((stamp * 1e-9, store.deserialize_cdr(raw, conn.msgtype)))
+                    msg = store.deserialize_cdr(raw, conn.msgtype)
+                    rows.setdefault(conn.topic, []).append((_instant(conn.topic, stamp, msg), msg))
     s = Series(topics=counts)
 
     def topic(name):
