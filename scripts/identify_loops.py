@@ -34,7 +34,7 @@ import sys
 import numpy as np
 
 from mecant_body_ctrl.controller import velocity_loop_delay
-from mecant_body_ctrl.posture import RATE_FILTER, attitude_gains
+from mecant_body_ctrl.posture import RATE_FILTER, attitude_gains, attitude_pair
 from mecant_bringup import loops as L
 from mecant_config import params as P
 from mecant_config.timing import delays as hop_delays
@@ -57,7 +57,7 @@ def gains(p: dict, axis: str, legs: int = 6) -> tuple[float, float]:
 def group(axis: str, legs: int) -> str:
     """The plants one pair of gains serves: the attitude's on four legs, or on more; the others' on all."""
     if axis in ('roll', 'pitch'):
-        return f'{axis} on four legs' if legs <= 4 else f'{axis} on five and six legs'
+        return f'{axis} on four legs' if attitude_pair(legs) else f'{axis} on five and six legs'
     return axis
 
 

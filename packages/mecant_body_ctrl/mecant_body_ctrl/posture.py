@@ -18,15 +18,20 @@ import numpy as np
 
 from . import reference as R
 
-__all__ = ['Posture', 'RATE_FILTER', 'attitude_gains']
+__all__ = ['Posture', 'RATE_FILTER', 'attitude_gains', 'attitude_pair']
 
 RATE_FILTER = 0.3    # weight of a new finite difference in the altitude rate the damping takes
 
 
+def attitude_pair(n: int) -> str:
+    """The suffix of the attitude's stiffness and damping on ``n`` supporting legs: ``_4`` on four or
+    fewer (the four-leg roll plant has the least gain margin, docs/CLOSED_LOOP.md "Margins"), else none."""
+    return '_4' if n <= 4 else ''
+
+
 def attitude_gains(p: dict, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """The roll and pitch (stiffness, damping) on ``n`` supporting legs: the ``_4`` pair on four or
-    fewer (the four-leg roll plant has the least gain margin, docs/CLOSED_LOOP.md "Margins")."""
-    suffix = '_4' if n <= 4 else ''
+    """The roll and pitch (stiffness, damping) on ``n`` supporting legs (:func:`attitude_pair`)."""
+    suffix = attitude_pair(n)
     return (np.asarray(p[f'body_control.attitude_stiffness{suffix}']),
             np.asarray(p[f'body_control.attitude_damping{suffix}']))
 

@@ -15,6 +15,7 @@ import numpy as np
 from rosbags.rosbag2 import Reader
 
 from mecant_config import params
+from mecant_config.timing import stamp_ns, to_s
 
 from .bagtypes import typestore
 
@@ -68,7 +69,7 @@ def _instant(topic: str, stamp: int, msg) -> float:
     """A message's time [s]: the simulator's truth at the instant it holds (its header stamp, as the
     offline runner has it), everything else when the bag received it (``stamp`` [ns])."""
     if 'sim/truth' in topic and hasattr(msg, 'header'):
-        return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        return to_s(stamp_ns(msg.header.stamp))
     return stamp * 1e-9
 
 
